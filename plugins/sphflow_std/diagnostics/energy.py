@@ -1,0 +1,29 @@
+"""Energy budget: E_k, its SPH rate dE_k/dt = sum m u.a, and the viscous power P_V.
+
+P_V = sum_i m_i u_i . a_visc_i is the paper's "dEk/dt evaluated using <div V>" (PHYSICS.md 2).
+"""
+import numpy as np
+
+from sphflow.plugin import Variable, energy_units, power_units
+
+
+class Energy:
+    name = "energy"
+
+    def variables(self, dim):
+        return {
+            "kinetic_energy": Variable(energy_units(dim), "kinetic energy 1/2 sum m |u|^2"),
+            "dEk_dt": Variable(power_units(dim), "rate of change of kinetic energy sum m u.a (all terms)"),
+            "viscous_power": Variable(power_units(dim), "viscous power P_V = sum m u.a_visc"),
+        }
+
+    def compute(self, frame):
+        mv = frame.m[:, None] * frame.v
+        return {
+            "kinetic_energy": 0.5 * float(np.sum(mv * frame.v)),
+            "dEk_dt": float(np.sum(mv * frame.acc)),
+            "viscous_power": float(np.sum(mv * frame.acc_viscous)),
+        }
+
+
+DIAGNOSTIC = Energy()

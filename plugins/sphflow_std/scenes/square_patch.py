@@ -1,0 +1,56 @@
+"""Stretching square patch (Colagrossi et al. 2011, test B): u = A0 (x, -y) in a square of side L.
+
+Particles sit on a lattice of spacing dx = L / resolution with centres at (i + 1/2) dx; the
+initial pressure is the exact solution of PHYSICS.md 5.2, mapped to density by the equation of
+state (rho = rho0 + p / c0^2) and m = rho dx^2. Exact initial energetics: E_k = rho A0^2 L^4 / 12,
+dE_k/dt = -4 mu A0^2 L^2, and the Morris limit is half of it.
+"""
+import numpy as np
+
+from sphflow.plugin import InitialState, Options
+
+from .square_pressure import initial_pressure
+
+
+class SquareOptions(Options):
+    L: float = 1.0  # side [m]
+    A0: float = 1.0  # strain rate [1/s]
+
+
+class SquarePatch:
+    name = "square_patch"
+    options = SquareOptions
+
+    def dim(self, opts):
+        return 2
+
+    def spacing(self, opts, resolution):
+        return opts.L / resolution
+
+    def n_particles(self, opts, resolution):
+        return resolution * resolution
+
+    def build(self, opts, ctx):
+        dx = self.spacing(opts, ctx.resolution)
+        g = (np.arange(ctx.resolution) + 0.5) * dx - 0.5 * opts.L
+        x, y = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
+        p = initial_pressure(x, y, opts.L, ctx.rho0, opts.A0, ctx.rho0 * ctx.nu)
+        rho = ctx.rho0 + p / ctx.c0**2
+        return InitialState(
+            x=np.column_stack([x, y]),
+            v=opts.A0 * np.column_stack([x, -y]),
+            rho=rho,
+            m=rho * dx * dx,
+            dx=dx,
+        )
+
+    def reference(self, opts, ctx):
+        mu, A0, L = ctx.rho0 * ctx.nu, opts.A0, opts.L
+        return {
+            "kinetic_energy_0": ctx.rho0 * A0**2 * L**4 / 12.0,
+            "dEk_dt_0": -4.0 * mu * A0**2 * L**2,
+            "morris_rate_0": -2.0 * mu * A0**2 * L**2,
+        }
+
+
+SCENE = SquarePatch()

@@ -1,0 +1,1 @@
+"""Offline analyses of the continuous SPH operators (no particles, no time stepping)."""

@@ -1,0 +1,161 @@
+"""The ``sphflow`` command line. Exit codes: 0 completed, 2 bad input, 3 diverged, 130 interrupted."""
+from __future__ import annotations
+
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import List, Optional
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from . import registry
+from .compose import Model, compose
+from .config import Case, CaseError, load_case, parse_overrides
+
+EXIT = {"completed": 0, "bad input": 2, "diverged": 3, "interrupted": 130}
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, help="Plugin-based SPH for viscous free-surface flows.")
+analyze_app = typer.Typer(no_args_is_help=True, help="Continuous-form analysis of the SPH operators.")
+app.add_typer(analyze_app, name="analyze")
+out = Console()
+err = Console(stderr=True)
+
+SetOption = typer.Option(None, "--set", help="override a case key: KEY=VALUE, KEY a dotted path (repeatable)")
+
+
+def _fail(message: str) -> None:
+    err.print(f"[bold red]error:[/] {message}", highlight=False, markup=True, soft_wrap=True)
+    raise typer.Exit(EXIT["bad input"])
+
+
+def _load(case_file: Path, sets: list[str] | None) -> tuple[Case, Model]:
+    try:
+        case = load_case(case_file, parse_overrides(sets or []))
+        return case, compose(case)
+    except CaseError as exc:
+        _fail(str(exc))
+
+
+def _on_sigterm(signum, frame):
+    raise KeyboardInterrupt
+
+
+@app.command()
+def run(
+    case_file: Path = typer.Argument(..., help="case YAML file"),
+    sets: Optional[List[str]] = SetOption,
+    out_dir: Path = typer.Option(Path("results"), "--out", help="folder for <case name>.nc"),
+):
+    """Run a case and write its dataset to OUT/<case name>.nc."""
+    from .runs import run_case  # numba and the loop are imported only for a real run
+
+    case, model = _load(case_file, sets)
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    if err.is_terminal:
+        with _progress(case.time.t_end) as on_step:
+            result = run_case(case, out_dir, on_step)
+    else:
+        result = run_case(case, out_dir)
+    style = "green" if result.status == "completed" else "red"
+    err.print(f"[{style}]{result.status}[/]: {result.message}; {result.n_particles} particles, "
+              f"{result.wall_time_s:.1f} s wall, {result.rhs_evaluations} right-hand sides")
+    print(result.path)
+    raise typer.Exit(EXIT[result.status])
+
+
+class _progress:
+    """Rich progress bar of simulated time, steps/s and ETA, refreshed at most 10 times a second."""
+
+    def __init__(self, t_end: float):
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.t_end = t_end
+        self.bar = Progress(TextColumn("t = {task.completed:.4g} / {task.total:.4g} s"), BarColumn(),
+                            TextColumn("{task.fields[rate]}"), TimeRemainingColumn(), console=err)
+        self.task = self.bar.add_task("run", total=t_end, rate="")
+        self.started = self.last = time.perf_counter()
+
+    def __enter__(self):
+        self.bar.start()
+
+        def on_step(t: float, steps: int) -> None:
+            now = time.perf_counter()
+            if now - self.last > 0.1:
+                self.last = now
+                self.bar.update(self.task, completed=t, rate=f"{steps / (now - self.started):.1f} steps/s")
+
+        return on_step
+
+    def __exit__(self, *exc):
+        self.bar.stop()
+
+
+@app.command()
+def validate(case_file: Path = typer.Argument(..., help="case YAML file"), sets: Optional[List[str]] = SetOption):
+    """Check a case and print the model it composes."""
+    case, model = _load(case_file, sets)
+    init = model.scene.build(case.scene.opts, model.scene_context)
+    vmax = float(np.sqrt((init.v**2).sum(axis=1).max())) if len(init.v) else 0.0
+    g = np.zeros_like(init.x)
+    for force, choice in zip(model.forces, case.physics.forces):
+        force.add(init.x, 0.0, force.parameters(choice.opts, model.dim), g)
+    gmax = float(np.sqrt((g**2).sum(axis=1).max())) if len(g) else 0.0
+    limits = model.dt_limits(vmax, gmax)
+    binding = min(limits, key=limits.get)
+
+    table = Table(title=f"case '{case.name}' ({case_file})", show_header=False)
+    for key, kind, choice in case.plugin_choices():
+        i = registry.info(kind, choice.name)
+        table.add_row(key, f"{choice.name}  [dim]({i.distribution} {i.version})[/]")
+    for term, runs, why in model.terms():
+        table.add_row(f"term: {term}", ("[green]runs[/]" if runs else "[yellow]left out[/]") + f"  {why}")
+    table.add_row("particles", f"{len(init.x)} in {model.dim}D, dx = {model.dx:.4g}, h = {model.h:.4g}")
+    for name, value in limits.items():
+        table.add_row(f"dt limit: {name}", f"{value:.4g} s" + ("  [bold](binds)[/]" if name == binding else ""))
+    table.add_row("steps to t_end", f"about {int(np.ceil(case.time.t_end / limits[binding]))}")
+    table.add_row("memory", f"about {model.memory_estimate() / 2**20:.1f} MiB of particle arrays")
+    out.print(table)
+
+
+@app.command()
+def plugins():
+    """List every discovered plugin with its group and distribution."""
+    table = Table("group", "name", "distribution", "target")
+    for p in registry.all_plugins():
+        table.add_row(p.group, p.name, f"{p.distribution} {p.version}", p.target)
+    out.print(table)
+
+
+@analyze_app.command("surface")
+def analyze_surface(
+    kernel: str = typer.Option("gaussian", help="registered kernel name"),
+    dim: int = typer.Option(2, min=2, max=3, help="space dimension"),
+    out_file: Path = typer.Option(..., "--out", help="netCDF file for the tensors over d/h"),
+    plot: Optional[Path] = typer.Option(None, help="PNG of the profiles"),
+    points: int = typer.Option(61, min=2, help="number of d/h values from 0 to the support"),
+):
+    """Section-IV tensors (F, G for MG; N, M for Morris) against the distance to a flat free surface."""
+    from .analysis.surface import plot_surface_tensors, surface_tensors
+
+    try:
+        k = registry.get("kernel", kernel)
+    except registry.UnknownPlugin as exc:
+        _fail(f"--kernel: {exc}")
+    ds = surface_tensors(k, dim, np.linspace(0.0, k.support, points))
+    out_file.parent.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(out_file)
+    print(out_file)
+    if plot is not None:
+        plot_surface_tensors(ds, plot)
+        print(plot)
+
+
+def main() -> None:
+    try:
+        app()
+    except KeyboardInterrupt:
+        sys.exit(EXIT["interrupted"])

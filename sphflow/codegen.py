@@ -1,0 +1,118 @@
+"""Specialised pair loops: one small generated module per plugin combination.
+
+Why generated source and not numba functions passed as arguments: numba (0.68) recompiles a
+jitted loop that receives another jitted function as an argument in every new process, while
+a module whose *globals* name the plugin functions is loaded from the ``cache=True`` on-disk
+cache. So sphflow renders ``templates/pair_loop.py.tmpl`` with the chosen kernel and operator
+imported by their entry-point targets, writes it once under the cache folder and imports it.
+
+The template language is two line-level rules and one expression rule:
+``#@if NAME`` / ``#@else`` / ``#@endif`` keep or drop lines; a line ending in ``#@each`` is
+repeated for each dimension with ``@k`` replaced by 0..dim-1; ``@sum(e)`` becomes
+``(e_0 + e_1 + ...)`` and ``@any(e)`` becomes ``(e_0 or e_1 ...)``. The loop then keeps its vectors in scalar locals, as hand-written code.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import inspect
+import os
+import re
+import sys
+import tempfile
+from dataclasses import dataclass
+from importlib.resources import files
+from pathlib import Path
+from types import ModuleType
+
+_REDUCE = re.compile(r"@(sum|any)\(([^()]*(?:\([^()]*\)[^()]*)*)\)")
+_JOIN = {"sum": " + ", "any": " or "}
+
+
+@dataclass(frozen=True)
+class LoopSpec:
+    """Everything the generated source depends on."""
+
+    dim: int
+    kernel_target: str  # "module:attribute" of the Kernel
+    viscous_target: str | None  # of the ViscousOperator, None for an inviscid run
+    uses_d2w: bool
+    density_diffusion: bool
+    support: float
+
+
+def cache_dir() -> Path:
+    """Where generated loops and numba's cache of them live (``SPHFLOW_CACHE_DIR`` overrides)."""
+    env = os.environ.get("SPHFLOW_CACHE_DIR")
+    base = Path(env) if env else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "sphflow"
+    return base / "loops"
+
+
+def render(template: str, dim: int, flags: dict[str, bool], fields: dict[str, str]) -> str:
+    out: list[str] = []
+    keep: list[bool] = []
+    for line in template.format(**fields).splitlines():
+        tag = line.strip()
+        if tag.startswith("#@if "):
+            keep.append(flags[tag[5:].strip()])
+            continue
+        if tag == "#@else":
+            keep[-1] = not keep[-1]
+            continue
+        if tag == "#@endif":
+            keep.pop()
+            continue
+        if not all(keep):
+            continue
+        line = _REDUCE.sub(lambda mt: "(" + _JOIN[mt.group(1)].join(mt.group(2).replace("@k", str(k)) for k in range(dim)) + ")", line)
+        if line.rstrip().endswith("#@each"):
+            body = line.rstrip()[: -len("#@each")].rstrip()
+            out.extend(body.replace("@k", str(k)) for k in range(dim))
+        else:
+            out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def _source_stamp(target: str) -> str:
+    """Hash of the plugin module's source, so an edited plugin gets a freshly compiled loop
+    (numba's cache only watches the generated file itself)."""
+    module = importlib.import_module(target.split(":")[0])
+    path = inspect.getsourcefile(module)
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else target
+
+
+def source_for(spec: LoopSpec) -> str:
+    imports = [f"from {spec.kernel_target.split(':')[0]} import {spec.kernel_target.split(':')[1]} as _kernel"]
+    imports += ["kernel_dw = _kernel.dw", "kernel_d2w = _kernel.d2w"]
+    if spec.viscous_target:
+        mod, attr = spec.viscous_target.split(":")
+        imports += [f"from {mod} import {attr} as _viscous", "viscous_pair = _viscous.pair"]
+    stamps = [_source_stamp(spec.kernel_target)]
+    if spec.viscous_target:
+        stamps.append(_source_stamp(spec.viscous_target))
+    imports.append("# plugin sources: " + " ".join(s[:16] for s in stamps))
+    template = files("sphflow").joinpath("templates/pair_loop.py.tmpl").read_text()
+    flags = {"VISCOUS": spec.viscous_target is not None, "D2W": spec.uses_d2w, "DIFFUSION": spec.density_diffusion}
+    return render(template, spec.dim, flags, {"imports": "\n".join(imports), "dim": spec.dim, "support": repr(spec.support)})
+
+
+def load(spec: LoopSpec) -> ModuleType:
+    """Import the loop module for ``spec``, writing it first if this machine has never seen it."""
+    source = source_for(spec)
+    name = "sphflow_loop_" + hashlib.sha256(source.encode()).hexdigest()[:20]
+    if name in sys.modules:
+        return sys.modules[name]
+    folder = cache_dir()
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.py"
+    if not path.exists():
+        # atomic: concurrent runs of a sweep may write the same file at the same moment
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+        with os.fdopen(fd, "w") as fh:
+            fh.write(source)
+        os.replace(tmp, path)
+    module_spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(module_spec)
+    sys.modules[name] = module
+    module_spec.loader.exec_module(module)
+    return module

@@ -1,0 +1,71 @@
+"""Recorder: frames appended to a netCDF4 file as the run goes, finished by an atomic rename.
+
+While running the data sit in ``<name>.nc.part``, synced to disk after every frame, so a crash
+keeps every frame written before it. ``finish`` sets the final attributes and renames the file
+to ``<name>.nc``: a reader never sees a half-written final dataset.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import netCDF4
+import numpy as np
+
+from .plugin import Variable
+
+SNAPSHOT_FIELDS = {
+    "x": ("m", "particle position", True),
+    "v": ("m s-1", "particle velocity", True),
+    "rho": ("kg m-3", "particle density", False),
+    "p": ("Pa", "particle pressure", False),
+}
+
+
+class Recorder:
+    def __init__(self, path: Path, variables: dict[str, Variable], attrs: dict, snapshot_shape: tuple[int, int] | None):
+        self.path = Path(path)
+        self.part = self.path.with_name(self.path.name + ".part")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.ds = netCDF4.Dataset(self.part, "w", format="NETCDF4")
+        self.ds.createDimension("time", None)
+        t = self.ds.createVariable("time", "f8", ("time",))
+        t.units, t.long_name = "s", "simulated time"
+        for name, var in variables.items():
+            nc = self.ds.createVariable(name, "f8", ("time",), fill_value=np.nan)
+            nc.units, nc.long_name = var.units, var.long_name
+        self.snapshots = snapshot_shape is not None
+        if self.snapshots:
+            n, dim = snapshot_shape
+            self.ds.createDimension("particle", n)
+            self.ds.createDimension("dim", dim)
+            for name, (units, long_name, vector) in SNAPSHOT_FIELDS.items():
+                dims = ("time", "particle", "dim") if vector else ("time", "particle")
+                nc = self.ds.createVariable(name, "f8", dims, zlib=True, complevel=1)
+                nc.units, nc.long_name = units, long_name
+        self._set_attrs({**attrs, "status": "running"})
+        self.ds.sync()
+
+    @property
+    def frames(self) -> int:
+        return len(self.ds.dimensions["time"])
+
+    def append(self, t: float, values: dict[str, float], snapshot: dict[str, np.ndarray] | None = None) -> None:
+        k = self.frames
+        self.ds["time"][k] = t
+        for name, value in values.items():
+            self.ds[name][k] = value
+        if self.snapshots and snapshot is not None:
+            for name, arr in snapshot.items():
+                self.ds[name][k] = arr
+        self.ds.sync()
+
+    def _set_attrs(self, attrs: dict) -> None:
+        for key, value in attrs.items():
+            self.ds.setncattr(key, value if not isinstance(value, bool) else int(value))
+
+    def finish(self, status: str, attrs: dict) -> Path:
+        self._set_attrs({**attrs, "status": status})
+        self.ds.close()
+        os.replace(self.part, self.path)
+        return self.path

@@ -1,0 +1,263 @@
+"""The plugin-facing API: the one sphflow module a plugin imports.
+
+Each entry-point group has one description class here. A plugin module builds an instance
+and the distribution registers it, e.g. ``gaussian = "mypkg.kernels:KERNEL"`` under
+``sphflow.kernels``. Numba functions named here are *called from generated code*: sphflow
+writes a small module per plugin combination whose globals import them by their module path,
+so a plugin compiled with ``cache=True`` outside this repository runs at the built-ins' speed
+and is loaded from numba's on-disk cache in every new process.
+
+Kept small and stable on purpose: the core may change behind it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, ClassVar, Protocol
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+__all__ = [
+    "Kernel",
+    "ViscousOperator",
+    "OperatorContext",
+    "Force",
+    "Scene",
+    "SceneContext",
+    "InitialState",
+    "Integrator",
+    "Diagnostic",
+    "Frame",
+    "Variable",
+    "Options",
+    "energy_units",
+    "power_units",
+]
+
+
+class Options(BaseModel):
+    """Base of every plugin's options model: unknown keys are errors, not silently ignored."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# --------------------------------------------------------------------------------------------
+# kernels
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """A radial smoothing kernel, normalised per dimension.
+
+    ``w(q, dim)``, ``dw(q, dim)`` and ``d2w(q, dim)`` are numba functions of q = r/h that
+    include the dimensional normalisation, so W(r, h) = w(r/h, dim) / h**dim and
+    dW/dr = dw(r/h, dim) / h**(dim+1). They must return 0 for q >= support.
+    """
+
+    name: str
+    support: float  # radius of the support, in units of h
+    w: Callable[[float, int], float]
+    dw: Callable[[float, int], float]
+    d2w: Callable[[float, int], float]
+    default_h_over_dx: float
+    dims: tuple[int, ...] = (1, 2, 3)
+    positive: bool = True  # w >= 0 on the whole support
+    reference: str = ""
+
+    @property
+    def min_h_over_dx(self) -> float:
+        """Smallest h/dx for which the support reaches two lattice spacings (a usable sum)."""
+        return 2.0 / self.support
+
+
+# --------------------------------------------------------------------------------------------
+# viscous operators
+
+
+@dataclass(frozen=True)
+class OperatorContext:
+    """What an operator's ``parameters`` may depend on; fixed for a run."""
+
+    dim: int
+    h: float
+    mu: float  # dynamic viscosity rho0 * nu
+    rho0: float
+    c0: float
+
+
+@dataclass(frozen=True)
+class ViscousOperator:
+    """A pairwise viscous term.
+
+    By isotropy and Galilean invariance every pair force built from r_ij and u_ij lies in
+    their span, so a plugin returns two scalars: the viscous acceleration of i due to j is
+    ``alpha * r_ij + beta * u_ij`` (r_ij = r_i - r_j, u_ij = u_i - u_j). ``pair`` is a numba
+    function::
+
+        pair(r2, rdotu, u2, dwdr, d2wdr2, h, rho_i, rho_j, m_j, prm) -> (alpha, beta)
+
+    with dwdr = dW/dr (< 0), d2wdr2 its derivative (0 unless ``uses_d2w``) and ``prm`` the
+    float64 array from ``parameters``. An operator with beta = 0 and alpha symmetric in i, j
+    conserves angular momentum; one symmetric in i, j conserves linear momentum.
+
+    ``interior_limit = (a, b)`` declares the continuous limit with full kernel support:
+    <div V> -> a mu lap(u) + b mu grad(div u). Tests and the conformance kit check it.
+    """
+
+    name: str
+    pair: Callable[..., tuple[float, float]]
+    parameters: Callable[[OperatorContext, Any], np.ndarray]
+    interior_limit: tuple[float, float]
+    conserves: frozenset[str] = frozenset({"linear_momentum"})
+    options: type[Options] = Options
+    uses_d2w: bool = False
+    reference: str = ""
+
+
+# --------------------------------------------------------------------------------------------
+# body forces
+
+
+@dataclass(frozen=True)
+class Force:
+    """A body force: numba ``add(x, t, prm, acc)`` adds g(x, t) to ``acc`` in place (N, dim)."""
+
+    name: str
+    add: Callable[..., None]
+    parameters: Callable[[Any, int], np.ndarray]
+    options: type[Options] = Options
+    reference: str = ""
+
+
+# --------------------------------------------------------------------------------------------
+# scenes
+
+
+@dataclass(frozen=True)
+class SceneContext:
+    """Fluid and discretisation facts a scene builds its particles from."""
+
+    resolution: int
+    rho0: float
+    nu: float
+    c0: float
+
+
+@dataclass
+class InitialState:
+    """Particles as a scene makes them; sphflow copies them into its own state."""
+
+    x: np.ndarray  # (N, dim)
+    v: np.ndarray  # (N, dim)
+    rho: np.ndarray  # (N,)
+    m: np.ndarray  # (N,)
+    dx: float  # lattice spacing, sets h = h_over_dx * dx
+
+
+class Scene(Protocol):
+    """Initial particles, the scene's parameters and, optionally, exact references.
+
+    ``options`` validates the ``scene:`` block of a case. ``dim`` and ``spacing`` are cheap and
+    used by ``sphflow validate``; ``build`` makes the particles. ``reference`` returns a mapping
+    of named exact values (e.g. ``{"dEk_dt_0": ...}``) or ``{}``.
+    """
+
+    name: str
+    options: type[Options]
+
+    def dim(self, opts: Any) -> int: ...
+
+    def spacing(self, opts: Any, resolution: int) -> float: ...
+
+    def n_particles(self, opts: Any, resolution: int) -> int: ...
+
+    def build(self, opts: Any, ctx: SceneContext) -> InitialState: ...
+
+    def reference(self, opts: Any, ctx: SceneContext) -> dict[str, float]: ...
+
+
+# --------------------------------------------------------------------------------------------
+# integrators
+
+
+class Integrator(Protocol):
+    """Advances the state (x, v, rho) by one step.
+
+    ``rhs(t, x, v, rho) -> (dvdt, drhodt)`` returns arrays the integrator may keep until the
+    next call; the integrator allocates its stage buffers once in ``__init__``.
+    """
+
+    name: ClassVar[str]
+    stages: ClassVar[int]
+
+    def __init__(self, n: int, dim: int) -> None: ...
+
+    def step(self, t: float, dt: float, x, v, rho, rhs) -> None: ...
+
+
+# --------------------------------------------------------------------------------------------
+# diagnostics
+
+
+@dataclass
+class Frame:
+    """The state at an output time, with the accelerations of its right-hand side.
+
+    ``acc`` is the total acceleration, ``acc_viscous`` its viscous part, ``drho`` dρ/dt.
+    ``velocity_gradient()`` gives the renormalised SPH gradient (N, dim, dim), exact for
+    linear fields even at a free surface, computed once per frame on first use.
+    """
+
+    t: float
+    dim: int
+    h: float
+    mu: float
+    rho0: float
+    c0: float
+    x: np.ndarray
+    v: np.ndarray
+    rho: np.ndarray
+    m: np.ndarray
+    p: np.ndarray
+    acc: np.ndarray
+    acc_viscous: np.ndarray
+    drho: np.ndarray
+    reference: dict[str, float] = field(default_factory=dict)
+    _gradient: Callable[[], np.ndarray] | None = None
+    _grad_cache: np.ndarray | None = None
+
+    def velocity_gradient(self) -> np.ndarray:
+        if self._grad_cache is None:
+            self._grad_cache = self._gradient()
+        return self._grad_cache
+
+    @property
+    def volume(self) -> np.ndarray:
+        return self.m / self.rho
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One recorded scalar: its units and a one-line description."""
+
+    units: str
+    long_name: str
+
+
+class Diagnostic(Protocol):
+    """Named scalars computed from a Frame at output times (outside the hot path)."""
+
+    name: str
+
+    def variables(self, dim: int) -> dict[str, Variable]: ...
+
+    def compute(self, frame: Frame) -> dict[str, float]: ...
+
+
+def energy_units(dim: int) -> str:
+    """Units of an energy per unit of the missing depth (J in 3D, J m-1 in 2D, J m-2 in 1D)."""
+    return "J" if dim == 3 else f"J m-{3 - dim}"
+
+
+def power_units(dim: int) -> str:
+    return "W" if dim == 3 else f"W m-{3 - dim}"

@@ -1,0 +1,85 @@
+"""One run end to end: case -> model -> simulation -> run dataset on disk."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from . import __version__, registry
+from .compose import Model, compose
+from .config import Case
+from .output import Recorder
+from .plugin import Frame
+from .simulation import Simulation
+
+
+@dataclass
+class RunResult:
+    path: Path
+    status: str
+    message: str
+    wall_time_s: float
+    steps: int
+    rhs_evaluations: int
+    n_particles: int
+
+
+def _variables(model: Model) -> dict:
+    out = {}
+    for diag in model.diagnostics:
+        out.update(diag.variables(model.dim))
+    return out
+
+
+def _plugin_attrs(model: Model) -> dict[str, str]:
+    attrs = {}
+    for key, kind, choice in model.case.plugin_choices():
+        i = registry.info(kind, choice.name)
+        attrs[f"plugin_{key.replace('.', '_')}"] = f"{choice.name} ({i.distribution} {i.version}, {i.target})"
+    return attrs
+
+
+def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | None = None) -> RunResult:
+    """Run ``case`` and write ``out_dir/<case.name>.nc``; never raises for a run that goes bad."""
+    start = time.perf_counter()
+    model = compose(case)
+    sim = Simulation(model)
+    P = sim.particles
+    attrs = {
+        "title": f"sphflow run {case.name}",
+        "case": case.to_yaml(),
+        "n_particles": P.n,
+        "dim": P.dim,
+        "dx": model.dx,
+        "h": model.h,
+        "sphflow_version": __version__,
+        "Conventions": "CF-1.10",
+        **_plugin_attrs(model),
+        **{f"reference_{k}": v for k, v in sim.reference.items()},
+    }
+    recorder = Recorder(Path(out_dir) / f"{case.name}.nc", _variables(model), attrs,
+                        (P.n, P.dim) if case.output.snapshots else None)
+
+    def on_frame(frame: Frame) -> None:
+        values = {}
+        for diag in model.diagnostics:
+            values.update(diag.compute(frame))
+        snapshot = None
+        if case.output.snapshots:
+            order = P.in_creation_order()
+            snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.p[order]}
+        recorder.append(frame.t, values, snapshot)
+
+    outcome = sim.run(on_frame, on_step)
+    wall = time.perf_counter() - start
+    path = recorder.finish(outcome.status, {
+        "message": outcome.message,
+        "wall_time_s": wall,
+        "rhs_evaluations": sim.rhs_evaluations,
+        "steps": outcome.steps,
+        "t_reached": outcome.t,
+        "pairs_last_rhs": int(sim.npairs.sum()),
+    })
+    return RunResult(path, outcome.status, outcome.message, wall, outcome.steps, sim.rhs_evaluations, P.n)
+
