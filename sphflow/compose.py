@@ -6,7 +6,7 @@ terms the case asks for: no body-force term without a force, no viscous term for
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from . import registry
 from .config import Case, CaseError
@@ -33,7 +33,6 @@ class Model:
     dx: float
     h: float
     n_particles: int
-    targets: dict[str, str] = field(default_factory=dict)
 
     @property
     def mu(self) -> float:
@@ -102,9 +101,6 @@ def compose(case: Case) -> Model:
     viscous = None
     if case.physics.viscous is not None and case.fluid.nu > 0:
         viscous = registry.get("viscous", case.physics.viscous.name)
-    targets = {"kernel": registry.info("kernel", kernel.name).target}
-    if viscous is not None:
-        targets["viscous"] = registry.info("viscous", case.physics.viscous.name).target
     return Model(
         case=case,
         scene=scene,
@@ -117,5 +113,4 @@ def compose(case: Case) -> Model:
         dx=dx,
         h=h_over_dx * dx,
         n_particles=scene.n_particles(case.scene.opts, case.discretization.resolution),
-        targets=targets,
     )

@@ -10,9 +10,8 @@ import numpy as np
 from numba import njit
 
 
-class DomainTooLarge(RuntimeError):
-    """The particles spread over far more cells than there are particles, or left the reals:
-    a blown-up run, which the simulation reports as diverged."""
+class NonFinitePositions(RuntimeError):
+    """A position is NaN or infinite: a blown-up run, which the simulation reports as diverged."""
 
 
 @njit(cache=True)
@@ -41,7 +40,7 @@ def _bin(x, origin, inv_cell, shape, coord, counts, order):
 class CellList:
     """Reusable binning of one set of particles; arrays grow, never shrink, between builds."""
 
-    def __init__(self, n: int, dim: int, cell_size: float, max_cells_per_particle: int = 64):
+    def __init__(self, n: int, dim: int, cell_size: float, max_cells_per_particle: int = 8):
         self.dim = dim
         self.cell_size = cell_size
         self.max_cells = max_cells_per_particle * max(n, 1) + 4**dim
@@ -58,15 +57,16 @@ class CellList:
         lo = x.min(axis=0)
         hi = x.max(axis=0)
         if not (np.isfinite(lo).all() and np.isfinite(hi).all()):
-            raise DomainTooLarge("particle positions are not finite")
-        shape = np.floor((hi - lo) / self.cell_size).astype(np.int64) + 1
+            raise NonFinitePositions("particle positions are not finite")
+        cell = self.cell_size
+        shape = np.floor((hi - lo) / cell).astype(np.int64) + 1
+        while np.prod(shape.astype(float)) > self.max_cells:
+            # sparse or spread-out particles: coarser cells stay correct (a 3**dim block still
+            # covers the support) and keep the memory O(N)
+            cell *= 2.0
+            shape = np.floor((hi - lo) / cell).astype(np.int64) + 1
         ncell = int(np.prod(shape))
-        if ncell > self.max_cells:
-            raise DomainTooLarge(
-                f"particles spread over {ncell} cells of side {self.cell_size:.3g} "
-                f"(extent {np.array2string(hi - lo, precision=3)}), more than {self.max_cells}"
-            )
         if self.start.shape[0] < ncell + 1:
             self.start = np.zeros(2 * ncell + 1, np.int64)
         self.shape = shape
-        _bin(x, lo, 1.0 / self.cell_size, shape, self.coord, self.start[: ncell + 1], self.order)
+        _bin(x, lo, 1.0 / cell, shape, self.coord, self.start[: ncell + 1], self.order)

@@ -68,7 +68,7 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
         snapshot = None
         if case.output.snapshots:
             order = P.in_creation_order()
-            snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.p[order]}
+            snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.rhs_fn.p[order]}
         recorder.append(frame.t, values, snapshot)
 
     outcome = sim.run(on_frame, on_step)
@@ -76,10 +76,10 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
     path = recorder.finish(outcome.status, {
         "message": outcome.message,
         "wall_time_s": wall,
-        "rhs_evaluations": sim.rhs_evaluations,
+        "rhs_evaluations": sim.rhs_fn.evaluations,
         "steps": outcome.steps,
         "t_reached": outcome.t,
-        "pairs_last_rhs": int(sim.npairs.sum()),
+        "pairs_last_rhs": int(sim.rhs_fn.npairs.sum()),
     })
-    return RunResult(path, outcome.status, outcome.message, wall, outcome.steps, sim.rhs_evaluations, P.n)
+    return RunResult(path, outcome.status, outcome.message, wall, outcome.steps, sim.rhs_fn.evaluations, P.n)
 

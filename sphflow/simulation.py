@@ -13,12 +13,12 @@ from typing import Callable
 
 import numpy as np
 
-from . import codegen
 from .compose import Model
 from .health import Diverged, HealthMonitor
-from .neighbors import CellList, DomainTooLarge
+from .neighbors import NonFinitePositions
 from .particles import Particles
 from .plugin import Frame
+from .rhs import Physics, RightHandSide
 
 REORDER_EVERY = 10  # steps between re-sorts of the particle arrays by cell
 
@@ -38,76 +38,41 @@ class Simulation:
         init = model.scene.build(case.scene.opts, model.scene_context)
         self.particles = Particles.from_arrays(init.x, init.v, init.rho, init.m)
         n, dim = self.particles.n, model.dim
-        self.loop = codegen.load(
-            codegen.LoopSpec(
-                dim=dim,
-                kernel_target=model.targets["kernel"],
-                viscous_target=model.targets.get("viscous"),
-                uses_d2w=bool(model.viscous and model.viscous.uses_d2w),
-                density_diffusion=model.density_diffusion > 0,
-                support=model.kernel.support,
-            )
+        viscous = case.physics.viscous if model.viscous is not None else None
+        self.rhs_fn = RightHandSide(
+            n,
+            Physics(dim=dim, h=model.h, rho0=case.fluid.rho0, c0=case.fluid.c0, mu=model.mu,
+                    diffusion=model.density_diffusion),
+            kernel=case.discretization.kernel.name,
+            viscous=viscous.name if viscous else None,
+            viscous_options=viscous.opts if viscous else None,
+            forces=[(f, f.parameters(c.opts, dim)) for f, c in zip(model.forces, case.physics.forces)],
         )
-        self.cells = CellList(n, dim, model.kernel.support * model.h)
-        self.p = np.zeros(n)
-        self.drho = np.zeros(n)
-        self.acc = np.zeros((n, dim))
-        self.acc_viscous = np.zeros((n, dim))
-        self.g = np.zeros((n, dim))
-        self.npairs = np.zeros(n, np.int64)
-        self.vprm = (
-            model.viscous.parameters(model.operator_context, case.physics.viscous.opts)
-            if model.viscous is not None
-            else np.zeros(1)
-        )
-        self.forces = [(f, f.parameters(c.opts, dim)) for f, c in zip(model.forces, case.physics.forces)]
         self.integrator = model.integrator(n, dim)
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
-        self.rhs_evaluations = 0
-        self.gmax = 0.0
 
-    # -----------------------------------------------------------------------------------------
     def rhs(self, t: float, x: np.ndarray, v: np.ndarray, rho: np.ndarray):
-        """(dv/dt, drho/dt) at a state; the arrays are reused by the next call."""
-        f, m = self.model.case.fluid, self.model
-        self.cells.build(x)
-        c = self.cells
-        self.loop.rhs(
-            x, v, rho, self.particles.m, self.p, f.c0**2, f.rho0, m.h, self.vprm, m.density_diffusion,
-            c.start, c.order, c.coord, c.shape, self.drho, self.acc, self.acc_viscous, self.npairs,
-        )
-        if self.forces:
-            self.g[:] = 0.0
-            for force, prm in self.forces:
-                force.add(x, t, prm, self.g)
-            self.acc += self.g
-            self.gmax = float(np.sqrt((self.g**2).sum(axis=1).max())) if len(x) else 0.0
-        self.rhs_evaluations += 1
-        return self.acc, self.drho
+        return self.rhs_fn(t, x, v, rho, self.particles.m)
 
     def velocity_gradient(self) -> np.ndarray:
         P = self.particles
-        out = np.zeros((P.n, P.dim, P.dim))
-        self.cells.build(P.x)
-        c = self.cells
-        self.loop.velocity_gradient(P.x, P.v, P.rho, P.m, self.model.h, c.start, c.order, c.coord, c.shape, out)
-        return out
+        return self.rhs_fn.velocity_gradient(P.x, P.v, P.rho, P.m)
 
     def frame(self, t: float) -> Frame:
         """The state at t with the accelerations of one fresh right-hand side."""
-        P, m = self.particles, self.model
+        P, m, r = self.particles, self.model, self.rhs_fn
         self.rhs(t, P.x, P.v, P.rho)
         f = m.case.fluid
         return Frame(
             t=t, dim=P.dim, h=m.h, mu=m.mu, rho0=f.rho0, c0=f.c0,
-            x=P.x, v=P.v, rho=P.rho, m=P.m, p=self.p, acc=self.acc, acc_viscous=self.acc_viscous,
-            drho=self.drho, reference=self.reference, _gradient=self.velocity_gradient,
+            x=P.x, v=P.v, rho=P.rho, m=P.m, p=r.p, acc=r.acc, acc_viscous=r.acc_viscous,
+            drho=r.drho, reference=self.reference, _gradient=self.velocity_gradient,
         )
 
     def dt_limits(self) -> dict[str, float]:
         v = self.particles.v
         vmax = float(np.sqrt((v**2).sum(axis=1).max())) if len(v) else 0.0
-        return self.model.dt_limits(vmax, self.gmax)
+        return self.model.dt_limits(vmax, self.rhs_fn.gmax)
 
     # -----------------------------------------------------------------------------------------
     def run(
@@ -133,15 +98,15 @@ class Simulation:
                 t = target if math.isclose(t + dt, target, rel_tol=1e-12, abs_tol=1e-15) else t + dt
                 monitor.check(P.x, P.v, P.rho, dt)
                 if steps % REORDER_EVERY == 0:
-                    P.permute(self.cells.order)
+                    P.permute(self.rhs_fn.cells.order)
                 if t >= target:
                     on_frame(self.frame(t))
                     k += 1
                 if on_step is not None:
                     on_step(t, steps)
-        except (Diverged, DomainTooLarge) as exc:
-            if isinstance(exc, DomainTooLarge):
-                exc = Diverged("extent", str(exc), "particles ejected by an unstable step (lower time.cfl)")
+        except (Diverged, NonFinitePositions) as exc:
+            if isinstance(exc, NonFinitePositions):
+                exc = Diverged("non-finite state", str(exc), "time step too large (lower time.cfl) or a tensile instability")
             return Outcome("diverged", f"{exc} (t = {t:.6g} s, step {steps})", t, steps)
         except KeyboardInterrupt:
             return Outcome("interrupted", f"interrupted at t = {t:.6g} s, step {steps}", t, steps)

@@ -1,0 +1,20 @@
+"""Shared helpers of the test suite: lattices, fields and an independent CLI runner."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def lattice(n_side: int, dx: float, dim: int) -> np.ndarray:
+    """A cubic lattice of n_side**dim points centred on the origin (a point sits at 0 if odd)."""
+    g = (np.arange(n_side) - (n_side - 1) / 2) * dx
+    return np.stack(np.meshgrid(*([g] * dim), indexing="ij"), -1).reshape(-1, dim)
+
+
+SPHFLOW = Path(sys.executable).with_name("sphflow")  # the installed console script
+
+
+def sphflow(*args, cwd=None, timeout=600):
+    """Run the installed CLI as a user does, in a fresh process; returns the CompletedProcess."""
+    return subprocess.run([str(SPHFLOW), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=timeout)

@@ -1,0 +1,58 @@
+"""The stretching square run to t A0 = 1 through the CLI, against the independent check of
+PHYSICS.md 5.4 (a minimal WCSPH code: RK4, c0 = 10 A0 L, CFL 0.5, delta = 0.1 Molteni-Colagrossi)."""
+import numpy as np
+import pytest
+import xarray as xr
+
+from support import sphflow
+
+CASE = "cases/stretch.yaml"
+# E_k/E_k0 at t A0 = 0.1, 0.25, 0.5, 0.75, 1 of the independent runs at L/dx = 40, delta = 0.1
+INDEPENDENT = {
+    "monaghan_gingold": [0.785, 0.556, 0.333, 0.215, 0.148],
+    "morris": [0.891, 0.755, 0.592, 0.493, 0.435],
+}
+TIMES = [0.1, 0.25, 0.5, 0.75, 1.0]
+
+
+def run(tmp_path, *sets):
+    res = sphflow("run", CASE, "--out", tmp_path, *[a for s in sets for a in ("--set", s)])
+    assert res.returncode == 0, res.stderr
+    path = res.stdout.strip().splitlines()[-1]
+    return xr.open_dataset(path)
+
+
+@pytest.mark.parametrize("viscous", ["monaghan_gingold", "morris"])
+def test_energy_history_matches_independent_code(tmp_path, viscous):
+    """Same scheme, same resolution: E_k/E_k0 agrees to 0.01 (the printed digits and dt choice:
+    ours limits dt by h/(c0 + |u|max), the check by h/c0)."""
+    with run(tmp_path, "discretization.resolution=40", f"physics.viscous={viscous}",
+             "physics.density_diffusion.kind=molteni_colagrossi", "output.every=0.05") as ds:
+        assert ds.attrs["status"] == "completed"
+        ek = ds.kinetic_energy / ds.kinetic_energy[0]
+        np.testing.assert_allclose(ek.sel(time=TIMES, method="nearest"), INDEPENDENT[viscous], atol=0.01)
+        assert (np.diff(ds.kinetic_energy) < 0).all()
+        for name in ("dEk_dt", "viscous_power", "dissipation_2muDD", "dissipation_mu_gradu2"):
+            assert np.isfinite(ds[name]).all() and ds[name].attrs["units"] == "W m-1"
+        for key in ("wall_time_s", "rhs_evaluations", "n_particles", "case"):
+            assert key in ds.attrs
+        assert ds.attrs["n_particles"] == 1600
+
+
+def test_mg_dissipates_more_than_morris(tmp_path):
+    """The paper's point: Morris underestimates the dissipation; the E_k(1) gap is ~0.28 E_k0."""
+    ek1 = {}
+    for viscous in ("monaghan_gingold", "morris"):
+        with run(tmp_path / viscous, "discretization.resolution=20", f"physics.viscous={viscous}") as ds:
+            ek1[viscous] = float(ds.kinetic_energy[-1] / ds.kinetic_energy[0])
+    assert ek1["morris"] - ek1["monaghan_gingold"] > 0.2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("resolution", [20, 40, 80, 160])
+def test_default_case_is_stable_at_every_resolution(tmp_path, resolution):
+    with run(tmp_path, f"discretization.resolution={resolution}", "output.every=0.1") as ds:
+        assert ds.attrs["status"] == "completed"
+        ek = ds.kinetic_energy / ds.kinetic_energy[0]
+        assert (np.diff(ds.kinetic_energy) < 0).all()
+        assert 0.13 < float(ek[-1]) < 0.16  # PHYSICS.md 5.4: 0.142-0.149 at L/dx = 40-80
