@@ -1,7 +1,6 @@
 """The ``sphflow`` command line. Exit codes: 0 completed, 2 bad input, 3 diverged, 130 interrupted."""
 from __future__ import annotations
 
-import signal
 import sys
 import time
 from pathlib import Path
@@ -40,10 +39,6 @@ def _load(case_file: Path, sets: list[str] | None) -> tuple[Case, Model]:
         _fail(str(exc))
 
 
-def _on_sigterm(signum, frame):
-    raise KeyboardInterrupt
-
-
 @app.command()
 def run(
     case_file: Path = typer.Argument(..., help="case YAML file"),
@@ -51,15 +46,15 @@ def run(
     out_dir: Path = typer.Option(Path("results"), "--out", help="folder for <case name>.nc"),
 ):
     """Run a case and write its dataset to OUT/<case name>.nc."""
-    from .runs import run_case  # numba and the loop are imported only for a real run
+    from .runs import run_case, stop_on_signals  # numba and the loop load only for a real run
 
     case, model = _load(case_file, sets)
-    signal.signal(signal.SIGTERM, _on_sigterm)
-    if err.is_terminal:
-        with _progress(case.time.t_end) as on_step:
-            result = run_case(case, out_dir, on_step)
-    else:
-        result = run_case(case, out_dir)
+    with stop_on_signals() as stop:
+        if err.is_terminal:
+            with _progress(case.time.t_end) as on_step:
+                result = run_case(case, out_dir, on_step, stop)
+        else:
+            result = run_case(case, out_dir, should_stop=stop)
     style = "green" if result.status == "completed" else "red"
     err.print(f"[{style}]{result.status}[/]: {result.message}; {result.n_particles} particles, "
               f"{result.wall_time_s:.1f} s wall, {result.rhs_evaluations} right-hand sides")
@@ -140,15 +135,14 @@ def analyze_surface(
 ):
     """Section-IV tensors (F, G for MG; N, M for Morris) against the distance to a flat free surface."""
     from .analysis.surface import plot_surface_tensors, surface_tensors
+    from .output import write_dataset
 
     try:
         k = registry.get("kernel", kernel)
     except registry.UnknownPlugin as exc:
         _fail(f"--kernel: {exc}")
     ds = surface_tensors(k, dim, np.linspace(0.0, k.support, points))
-    out_file.parent.mkdir(parents=True, exist_ok=True)
-    ds.to_netcdf(out_file)
-    print(out_file)
+    print(write_dataset(ds, out_file))
     if plot is not None:
         plot_surface_tensors(ds, plot)
         print(plot)

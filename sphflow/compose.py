@@ -85,6 +85,17 @@ class Model:
         return self.n_particles * _bytes_per_particle(self.dim, self.integrator.stages)
 
 
+def _check_required_forces(scene, case: Case) -> None:
+    """A scene built in equilibrium with a body force runs only with that same force."""
+    required = getattr(scene, "required_forces", lambda opts: {})(case.scene.opts)
+    named = {f.name: f.opts.model_dump() for f in case.physics.forces}
+    for name, options in required.items():
+        if named.get(name) is None or any(named[name].get(k) != v for k, v in options.items()):
+            want = ", ".join([f"name: {name}"] + [f"{k}: {v!r}" for k, v in options.items()])
+            raise CaseError(f"physics.forces: scene '{case.scene.name}' is in equilibrium with the body force "
+                            f"{{{want}}}; add it to physics.forces (found {named or 'none'})")
+
+
 def compose(case: Case) -> Model:
     scene = registry.get("scene", case.scene.name)
     kernel = registry.get("kernel", case.discretization.kernel.name)
@@ -97,6 +108,7 @@ def compose(case: Case) -> Model:
             f"discretization.h_over_dx = {h_over_dx:g} is too small for '{kernel.name}' "
             f"(support {kernel.support:g}h): use at least {kernel.min_h_over_dx:.3g}"
         )
+    _check_required_forces(scene, case)
     dx = scene.spacing(case.scene.opts, case.discretization.resolution)
     viscous = None
     if case.physics.viscous is not None and case.fluid.nu > 0:

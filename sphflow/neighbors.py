@@ -1,13 +1,18 @@
-"""Cell-linked list: particles binned in cells of side = kernel support, by a counting sort.
+"""Neighbour search: a cell-linked list (counting sort, O(N)) feeding a Verlet neighbour list.
 
-O(N) per build. The pair loop visits the 3**dim cells around a particle's own cell, so every
-neighbour within the support is found. ``order`` lists particles cell by cell; the simulation
-permutes its state by it now and then so that neighbours sit close in memory.
+The pair loop walks a compressed list of candidate neighbours (``offsets``, ``nbr``) gathered
+within ``radius + skin``. Every call of :meth:`NeighbourList.update` checks how far particles
+moved since the list was built; while no particle moved more than skin/2, every pair closer
+than ``radius`` is still in the list, so the list serves many right-hand sides (all four RK4
+stages and several steps) and is rebuilt only when needed. The loop itself keeps the exact
+cut-off test.
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
+
+SKIN = 0.1  # skin of the Verlet list, as a fraction of the kernel radius
 
 
 class NonFinitePositions(RuntimeError):
@@ -38,7 +43,7 @@ def _bin(x, origin, inv_cell, shape, coord, counts, order):
 
 
 class CellList:
-    """Reusable binning of one set of particles; arrays grow, never shrink, between builds."""
+    """Binning of particles in cells of side >= ``cell_size``; ``order`` lists them cell by cell."""
 
     def __init__(self, n: int, dim: int, cell_size: float, max_cells_per_particle: int = 8):
         self.dim = dim
@@ -50,9 +55,7 @@ class CellList:
         self.shape = np.ones(dim, np.int64)
 
     def build(self, x: np.ndarray) -> None:
-        n = x.shape[0]
-        if n == 0:
-            self.start = np.zeros(2, np.int64)
+        if x.shape[0] == 0:
             return
         lo = x.min(axis=0)
         hi = x.max(axis=0)
@@ -62,7 +65,7 @@ class CellList:
         shape = np.floor((hi - lo) / cell).astype(np.int64) + 1
         while np.prod(shape.astype(float)) > self.max_cells:
             # sparse or spread-out particles: coarser cells stay correct (a 3**dim block still
-            # covers the support) and keep the memory O(N)
+            # covers the radius) and keep the memory O(N)
             cell *= 2.0
             shape = np.floor((hi - lo) / cell).astype(np.int64) + 1
         ncell = int(np.prod(shape))
@@ -70,3 +73,98 @@ class CellList:
             self.start = np.zeros(2 * ncell + 1, np.int64)
         self.shape = shape
         _bin(x, lo, 1.0 / cell, shape, self.coord, self.start[: ncell + 1], self.order)
+
+
+@njit(cache=True)
+def _neighbour_cell(coord, i, o, shape):
+    """Linear index of the o-th of the 3**dim cells around particle i's cell; -1 outside."""
+    c = 0
+    for k in range(coord.shape[1]):
+        nk = coord[i, k] + (o // 3**k) % 3 - 1
+        if nk < 0 or nk >= shape[k]:
+            return -1
+        c = c * shape[k] + nk
+    return c
+
+
+@njit(cache=True)
+def _candidates(i, x, r2max, coord, shape, start, order, nbr, write_at):
+    """Neighbours of i within sqrt(r2max), written from nbr[write_at] if write_at >= 0."""
+    dim = x.shape[1]
+    count = 0
+    for o in range(3**dim):
+        c = _neighbour_cell(coord, i, o, shape)
+        if c < 0:
+            continue
+        for kk in range(start[c], start[c + 1]):
+            j = order[kk]
+            if j == i:
+                continue
+            r2 = 0.0
+            for k in range(dim):
+                d = x[i, k] - x[j, k]
+                r2 += d * d
+            if r2 < r2max:
+                if write_at >= 0:
+                    nbr[write_at + count] = j
+                count += 1
+    return count
+
+
+@njit(parallel=True, cache=True)
+def _count(x, r2max, coord, shape, start, order, offsets):
+    dummy = np.zeros(1, np.int32)
+    for i in prange(x.shape[0]):
+        offsets[i + 1] = _candidates(i, x, r2max, coord, shape, start, order, dummy, -1)
+
+
+@njit(parallel=True, cache=True)
+def _fill(x, r2max, coord, shape, start, order, offsets, nbr):
+    for i in prange(x.shape[0]):
+        _candidates(i, x, r2max, coord, shape, start, order, nbr, offsets[i])
+
+
+@njit(parallel=True, cache=True)
+def _max_displacement2(x, x_ref):
+    worst = 0.0
+    for i in prange(x.shape[0]):
+        d2 = 0.0
+        for k in range(x.shape[1]):
+            d = x[i, k] - x_ref[i, k]
+            d2 += d * d
+        worst = max(worst, d2)
+    return worst
+
+
+class NeighbourList:
+    """Candidate neighbours within ``radius * (1 + SKIN)`` in compressed rows, rebuilt on demand."""
+
+    def __init__(self, n: int, dim: int, radius: float):
+        self.radius = radius
+        self.skin = SKIN * radius
+        self.cells = CellList(n, dim, radius + self.skin)
+        self.offsets = np.zeros(n + 1, np.int64)
+        self.nbr = np.zeros(0, np.int32)
+        self.x_ref = np.zeros((n, dim))
+        self.valid = False
+        self.builds = 0
+
+    def invalidate(self) -> None:
+        """After particles were reordered: indices in the list no longer name them."""
+        self.valid = False
+
+    def update(self, x: np.ndarray) -> None:
+        if self.valid and 4.0 * _max_displacement2(x, self.x_ref) < self.skin**2:
+            return
+        self.cells.build(x)
+        c = self.cells
+        r2max = (self.radius + self.skin) ** 2
+        _count(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets)
+        np.cumsum(self.offsets, out=self.offsets)
+        total = int(self.offsets[-1])
+        if self.nbr.shape[0] < total:
+            self.nbr = np.zeros(int(total * 1.2) + 16, np.int32)
+        _fill(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets, self.nbr)
+        self.x_ref[:] = x
+        self.valid = True
+        self.builds += 1

@@ -69,3 +69,13 @@ class Recorder:
         self.ds.close()
         os.replace(self.part, self.path)
         return self.path
+
+
+def write_dataset(ds, path: Path) -> Path:
+    """Write a whole xarray dataset to netCDF through a temporary file and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    part = path.with_name(path.name + ".part")
+    ds.to_netcdf(part)
+    os.replace(part, path)
+    return path

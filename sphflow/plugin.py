@@ -159,7 +159,9 @@ class Scene(Protocol):
 
     ``options`` validates the ``scene:`` block of a case. ``dim`` and ``spacing`` are cheap and
     used by ``sphflow validate``; ``build`` makes the particles. ``reference`` returns a mapping
-    of named exact values (e.g. ``{"dEk_dt_0": ...}``) or ``{}``.
+    of named exact values (e.g. ``{"dEk_dt_0": ...}``) or ``{}``. A scene whose initial state
+    balances a body force may define ``required_forces(opts) -> {force name: options dict}``;
+    the case must then name those forces with those options.
     """
 
     name: str

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import codegen, registry
-from .neighbors import CellList
+from .neighbors import NeighbourList
 from .plugin import OperatorContext
 
 
@@ -45,7 +45,7 @@ class RightHandSide:
         ctx = OperatorContext(dim=phys.dim, h=phys.h, mu=phys.mu, rho0=phys.rho0, c0=phys.c0)
         self.vprm = op.parameters(ctx, viscous_options or op.options()) if op else np.zeros(1)
         self.forces = list(forces)
-        self.cells = CellList(n, phys.dim, self.kernel.support * phys.h)
+        self.neighbours = NeighbourList(n, phys.dim, self.kernel.support * phys.h)
         self.p = np.zeros(n)
         self.drho = np.zeros(n)
         self.acc = np.zeros((n, phys.dim))
@@ -57,10 +57,10 @@ class RightHandSide:
 
     def __call__(self, t: float, x, v, rho, m):
         """(dv/dt, drho/dt) at a state; the arrays are overwritten by the next call."""
-        ph, c = self.phys, self.cells
-        c.build(x)
+        ph, nb = self.phys, self.neighbours
+        nb.update(x)
         self.loop.rhs(x, v, rho, m, self.p, ph.c0**2, ph.rho0, ph.h, self.vprm, ph.diffusion,
-                      c.start, c.order, c.coord, c.shape, self.drho, self.acc, self.acc_viscous, self.npairs)
+                      nb.offsets, nb.nbr, self.drho, self.acc, self.acc_viscous, self.npairs)
         if self.forces:
             self.g[:] = 0.0
             for force, prm in self.forces:
@@ -73,9 +73,9 @@ class RightHandSide:
     def velocity_gradient(self, x, v, rho, m) -> np.ndarray:
         """Renormalised SPH velocity gradient (N, dim, dim), du_a/dx_b."""
         out = np.zeros((x.shape[0], self.phys.dim, self.phys.dim))
-        c = self.cells
-        c.build(x)
-        self.loop.velocity_gradient(x, v, rho, m, self.phys.h, c.start, c.order, c.coord, c.shape, out)
+        nb = self.neighbours
+        nb.update(x)
+        self.loop.velocity_gradient(x, v, rho, m, self.phys.h, nb.offsets, nb.nbr, out)
         return out
 
 

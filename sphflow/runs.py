@@ -1,7 +1,9 @@
 """One run end to end: case -> model -> simulation -> run dataset on disk."""
 from __future__ import annotations
 
+import signal
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -40,7 +42,36 @@ def _plugin_attrs(model: Model) -> dict[str, str]:
     return attrs
 
 
-def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | None = None) -> RunResult:
+class StopFlag:
+    """Set by SIGINT/SIGTERM; the time loop polls it and stops cleanly between steps."""
+
+    def __init__(self):
+        self.signum: int | None = None
+
+    def __call__(self) -> bool:
+        return self.signum is not None
+
+
+@contextmanager
+def stop_on_signals():
+    """SIGINT or SIGTERM asks the run to stop and finish its dataset; a second one aborts."""
+    flag = StopFlag()
+
+    def handler(signum, frame):
+        if flag.signum is not None:
+            raise KeyboardInterrupt
+        flag.signum = signum
+
+    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield flag
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
+
+
+def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | None = None,
+             should_stop: Callable[[], bool] = lambda: False) -> RunResult:
     """Run ``case`` and write ``out_dir/<case.name>.nc``; never raises for a run that goes bad."""
     start = time.perf_counter()
     model = compose(case)
@@ -71,7 +102,7 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
             snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.rhs_fn.p[order]}
         recorder.append(frame.t, values, snapshot)
 
-    outcome = sim.run(on_frame, on_step)
+    outcome = sim.run(on_frame, on_step, should_stop)
     wall = time.perf_counter() - start
     path = recorder.finish(outcome.status, {
         "message": outcome.message,

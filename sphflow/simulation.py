@@ -20,7 +20,7 @@ from .particles import Particles
 from .plugin import Frame
 from .rhs import Physics, RightHandSide
 
-REORDER_EVERY = 10  # steps between re-sorts of the particle arrays by cell
+REORDER_EVERY = 50  # steps between re-sorts of the particle arrays by cell (memory locality)
 
 
 @dataclass
@@ -38,16 +38,7 @@ class Simulation:
         init = model.scene.build(case.scene.opts, model.scene_context)
         self.particles = Particles.from_arrays(init.x, init.v, init.rho, init.m)
         n, dim = self.particles.n, model.dim
-        viscous = case.physics.viscous if model.viscous is not None else None
-        self.rhs_fn = RightHandSide(
-            n,
-            Physics(dim=dim, h=model.h, rho0=case.fluid.rho0, c0=case.fluid.c0, mu=model.mu,
-                    diffusion=model.density_diffusion),
-            kernel=case.discretization.kernel.name,
-            viscous=viscous.name if viscous else None,
-            viscous_options=viscous.opts if viscous else None,
-            forces=[(f, f.parameters(c.opts, dim)) for f, c in zip(model.forces, case.physics.forces)],
-        )
+        self.rhs_fn = right_hand_side(model, n)
         self.integrator = model.integrator(n, dim)
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
 
@@ -79,8 +70,12 @@ class Simulation:
         self,
         on_frame: Callable[[Frame], None],
         on_step: Callable[[float, int], None] | None = None,
+        should_stop: Callable[[], bool] = lambda: False,
     ) -> Outcome:
-        """Advance to t_end, calling ``on_frame`` at t = 0, every ``output.every`` and t_end."""
+        """Advance to t_end, calling ``on_frame`` at t = 0, every ``output.every`` and t_end.
+
+        ``should_stop`` is polled after every step, so a signal ends the run between steps
+        and never in the middle of writing a frame."""
         case = self.model.case
         t_end, every = case.time.t_end, case.output.every
         P = self.particles
@@ -98,12 +93,15 @@ class Simulation:
                 t = target if math.isclose(t + dt, target, rel_tol=1e-12, abs_tol=1e-15) else t + dt
                 monitor.check(P.x, P.v, P.rho, dt)
                 if steps % REORDER_EVERY == 0:
-                    P.permute(self.rhs_fn.cells.order)
+                    P.permute(self.rhs_fn.neighbours.cells.order)
+                    self.rhs_fn.neighbours.invalidate()
                 if t >= target:
                     on_frame(self.frame(t))
                     k += 1
                 if on_step is not None:
                     on_step(t, steps)
+                if should_stop():
+                    return Outcome("interrupted", f"stopped on request at t = {t:.6g} s, step {steps}", t, steps)
         except (Diverged, NonFinitePositions) as exc:
             if isinstance(exc, NonFinitePositions):
                 exc = Diverged("non-finite state", str(exc), "time step too large (lower time.cfl) or a tensile instability")
@@ -113,6 +111,21 @@ class Simulation:
         return Outcome("completed", f"reached t = {t:.6g} s in {steps} steps", t, steps)
 
 
+def right_hand_side(model: Model, n: int) -> RightHandSide:
+    """The right-hand side of ``model`` for n particles: exactly the terms the case names."""
+    case, dim = model.case, model.dim
+    viscous = case.physics.viscous if model.viscous is not None else None
+    return RightHandSide(
+        n,
+        Physics(dim=dim, h=model.h, rho0=case.fluid.rho0, c0=case.fluid.c0, mu=model.mu,
+                diffusion=model.density_diffusion),
+        kernel=case.discretization.kernel.name,
+        viscous=viscous.name if viscous else None,
+        viscous_options=viscous.opts if viscous else None,
+        forces=[(f, f.parameters(c.opts, dim)) for f, c in zip(model.forces, case.physics.forces)],
+    )
+
+
 def _step_towards(dt: float, remaining: float) -> float:
     """dt shortened so the step lands on the next output time without a sliver step."""
     if remaining <= dt * (1.0 + 1e-9):
@@ -120,3 +133,16 @@ def _step_towards(dt: float, remaining: float) -> float:
     if remaining < 2.0 * dt:
         return 0.5 * remaining
     return dt
+
+
+def warm_up(model: Model) -> None:
+    """Compile (or load from numba's disk cache) the loops ``model`` needs, on two particles.
+
+    A sweep calls this once per distinct model before it starts workers, so the workers load
+    the cache instead of compiling the same code side by side."""
+    x = np.zeros((2, model.dim))
+    x[1, 0] = 0.5 * model.h
+    rhs = right_hand_side(model, 2)
+    rho, m = np.full(2, model.case.fluid.rho0), np.ones(2)
+    rhs(0.0, x, np.zeros_like(x), rho, m)
+    rhs.velocity_gradient(x, np.zeros_like(x), rho, m)

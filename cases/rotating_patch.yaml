@@ -1,0 +1,31 @@
+# Rotating circular patch (Colagrossi et al. 2011, test A): a disc of radius R with non-uniform
+# vorticity, omega(r, 0) = omega0 [l2/(l2 + r^2) + 2 l2 R r/(l2 + R^2)^2], held together by the
+# radial body force g = -beta^2 r e_r. Re = R^2 omega(R, 0) / nu = 256. At the free surface
+# n.D.n = 0, so MG's free-surface singularity is absent and MG dissipates correctly; Morris adds
+# a spurious drag -2 pi mu R^2 omega(R)^2 (3.4 x the exact rate at t = 0).
+name: rotating_patch
+scene:
+  name: circular_patch
+  R: 1.0
+  l2: 0.1
+  omega0: 1.0
+  beta: 0.39269908169872414   # pi / 8 [1/s]
+  layout: rings
+fluid:
+  rho0: 1.0
+  nu: 0.001
+  c0: 3.0                     # 10 x max(|u|, sqrt(p_max / rho0)) ~ 10 x 0.3
+discretization:
+  resolution: 50              # R / dx
+  kernel: gaussian
+  h_over_dx: 1.3333333333333333
+physics:
+  viscous: monaghan_gingold
+  forces:
+    - name: radial
+      beta: 0.39269908169872414
+time:
+  t_end: 20.0
+  cfl: 0.5
+output:
+  every: 0.5

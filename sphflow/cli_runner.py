@@ -1,0 +1,79 @@
+"""Typer commands of the job runner: ``sphflow sweep``, ``sphflow status``, ``sphflow report``.
+
+Registered in :mod:`sphflow.cli` with ``app.command()(...)``. The runner and the report are
+imported inside the commands, so other commands do not pay for xarray and matplotlib.
+"""
+from __future__ import annotations
+
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+
+from .config import CaseError
+
+out = Console()
+err = Console(stderr=True)
+
+
+@contextmanager
+def _bad_input():
+    """A CaseError becomes one message on stderr and exit status 2, without a traceback."""
+    try:
+        yield
+    except CaseError as exc:
+        err.print(f"[bold red]error:[/] {exc}", highlight=False, markup=True, soft_wrap=True)
+        raise typer.Exit(2) from None
+
+
+def _exit_status(manifest) -> int:
+    statuses = {record.status for record in manifest.runs.values()}
+    if statuses & {"failed", "interrupted"}:
+        return 1
+    return 3 if "diverged" in statuses else 0
+
+
+def sweep(
+    sweep_file: Path = typer.Argument(..., help="sweep YAML file (base, set, grid, zip)"),
+    out_dir: Optional[Path] = typer.Option(None, "--out", help="sweep folder [default: sweeps/<sweep file stem>]"),
+    workers: Optional[int] = typer.Option(None, "--workers", help="local pool size [default: one per core]"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="run on the Dask scheduler at ADDRESS"),
+    dask_local: Optional[int] = typer.Option(None, "--dask-local", help="run on a Dask LocalCluster of N workers"),
+    timeout: Optional[float] = typer.Option(None, "--timeout", help="seconds a run may take before it is failed"),
+):
+    """Run every case of a sweep file and combine them into OUT/sweep.nc.
+
+    Running the same sweep again skips the runs that completed and reruns the others.
+    Exit status: 0 all runs completed, 3 some diverged, 1 some failed, 2 bad input."""
+    from .runner import load_sweep, run_sweep
+
+    with _bad_input():
+        manifest = run_sweep(load_sweep(sweep_file), out_dir or Path("sweeps") / sweep_file.stem, workers=workers,
+                             scheduler=scheduler, dask_local=dask_local, timeout=timeout, progress=err.is_terminal)
+    err.print(manifest.tally())
+    print(manifest.path.with_name("sweep.nc"))
+    raise typer.Exit(_exit_status(manifest))
+
+
+def status(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
+    """Print the manifest of a sweep folder: each run's grid values, status, wall time and log."""
+    from .runner import status_table
+
+    with _bad_input():
+        out.print(status_table(sweep_dir))
+
+
+def report(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
+    """Error against the scene's reference beside cost, convergence orders and the Pareto plot.
+
+    Writes DIR/report.md and DIR/pareto.png and prints the tables."""
+    from .report import make_report, report_tables
+
+    with _bad_input():
+        paths = make_report(sweep_dir)
+        for table in report_tables(sweep_dir):
+            out.print(table)
+    for path in paths:
+        print(path)

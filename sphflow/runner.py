@@ -1,0 +1,654 @@
+"""Sweeps: many runs of one case from a YAML grid, on a local process pool or on Dask.
+
+A sweep file names a ``base`` case, overrides for every run (``set``), a cartesian ``grid``
+and ``zip`` groups whose lists vary together. :func:`load_sweep` resolves and validates every
+run's full case before anything runs. A run is named by a hash of its resolved case, so the
+same case always maps to the same files and running a sweep again finds what is done.
+
+A sweep folder DIR holds::
+
+    manifest.json     one record per run (id, grid values, status, wall time, log),
+                      rewritten atomically on every change
+    cases/<id>.yaml   the resolved case of a run
+    runs/<id>.nc      its run dataset
+    logs/<id>.log     its stdout and stderr
+    sweep.nc          the combined dataset (:func:`combine`)
+
+Every executor calls :func:`execute`, which runs ``python -m sphflow run`` as a child process:
+a timeout or a crash then fails only that run, and a pool or Dask worker only waits for it.
+"""
+from __future__ import annotations
+
+import copy
+import ctypes
+import difflib
+import fcntl
+import hashlib
+import itertools
+import json
+import multiprocessing
+import os
+import shlex
+import signal
+import subprocess
+import sys
+import time
+from collections import Counter, deque
+from concurrent.futures import FIRST_COMPLETED, Executor, ProcessPoolExecutor, wait
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any, Callable, Iterator
+
+import netCDF4
+import numpy as np
+import xarray as xr
+import yaml
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+from rich.text import Text
+
+from .compose import compose
+from .config import Case, CaseError, _read_yaml, _set_path, case_from_dict
+from .output import write_dataset
+
+SWEEP_KEYS = ("base", "set", "grid", "zip")
+STATUSES = ("pending", "running", "completed", "failed", "diverged", "interrupted")
+FINAL = ("completed", "diverged")  # a rerun would only repeat these
+STYLE = {"pending": "dim", "running": "cyan", "completed": "green", "failed": "red",
+         "diverged": "yellow", "interrupted": "magenta"}
+COSTS = {"wall_time_s": "s", "rhs_evaluations": "1", "n_particles": "1"}
+RESERVED = {"time", "status", "run_id", *COSTS}  # names sweep.nc uses for itself
+EXIT_STATUS = {0: "completed", 3: "diverged", 130: "interrupted"}  # of `sphflow run`
+TERM_GRACE_S = 10.0  # a run stopped by SIGTERM finishes its dataset within this, or is killed
+_PR_SET_PDEATHSIG = 1
+_LIBC = ctypes.CDLL(None) if sys.platform.startswith("linux") else None
+
+
+# ---------------------------------------------------------------------------------------------
+# the sweep file
+
+
+def dim_name(key: str) -> str:
+    """The sweep.nc name of a dotted key: its last part (``discretization.resolution`` -> ``resolution``)."""
+    return key.rsplit(".", 1)[-1]
+
+
+@dataclass
+class Axis:
+    """One dimension of the sweep: a grid key, or a zip group whose keys vary together.
+
+    Named after its first key; the other keys of a zip group become coordinates on it."""
+
+    values: dict[str, list]  # key -> its values, all lists of one length
+
+    @property
+    def name(self) -> str:
+        return dim_name(next(iter(self.values)))
+
+    def __len__(self) -> int:
+        return len(next(iter(self.values.values())))
+
+    def point(self, i: int) -> dict[str, Any]:
+        return {key: values[i] for key, values in self.values.items()}
+
+
+@dataclass
+class Run:
+    id: str
+    index: tuple[int, ...]  # position along each axis
+    values: dict[str, Any]  # the grid and zip values of this run
+    case: Case  # resolved, named by its id
+
+
+@dataclass
+class Sweep:
+    path: Path
+    axes: list[Axis]
+    runs: list[Run]
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read a sweep file and resolve, validate and name every run; raises CaseError.
+
+    Every run's case is checked (and composed) here, so a bad value is refused before the
+    first run starts rather than after hours of the others."""
+    path = Path(path)
+    data = _sweep_mapping(path)
+    base = _base_file(path, data["base"])
+    overrides = _mapping(path, "set", data.get("set") or {})
+    axes = _axes(path, data)
+    _check_names(path, overrides, axes)
+    base_data, _ = _read_yaml(base)
+    if not isinstance(base_data, dict):
+        raise CaseError(f"{base}: a case file is a YAML mapping with keys {', '.join(Case.model_fields)}")
+    runs = [_run(path, base_data, overrides, axes, index)
+            for index in itertools.product(*(range(len(axis)) for axis in axes))]
+    _check_distinct(path, runs)
+    return Sweep(path, axes, runs)
+
+
+def _sweep_mapping(path: Path) -> dict:
+    data, _ = _read_yaml(path)
+    if not isinstance(data, dict):
+        raise CaseError(f"{path}: a sweep file is a YAML mapping with keys {', '.join(SWEEP_KEYS)}")
+    for key in data:
+        if key not in SWEEP_KEYS:
+            close = difflib.get_close_matches(str(key), SWEEP_KEYS, n=1)
+            hint = f"did you mean '{close[0]}'? " if close else ""
+            raise CaseError(f"{path}: unknown key '{key}': {hint}a sweep file has keys {', '.join(SWEEP_KEYS)}")
+    if not isinstance(data.get("base"), str):
+        raise CaseError(f"{path}: key 'base': the path of the case file the runs start from, relative to the sweep file")
+    return data
+
+
+def _base_file(path: Path, base: str) -> Path:
+    base_path = Path(base)
+    return base_path if base_path.is_absolute() else path.parent / base_path
+
+
+def _mapping(path: Path, where: str, value) -> dict:
+    if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
+        raise CaseError(f"{path}: {where}: expected a mapping of dotted case keys, such as fluid.nu, to values")
+    return value
+
+
+def _axes(path: Path, data: dict) -> list[Axis]:
+    groups = data.get("zip") or []
+    if not isinstance(groups, list):
+        raise CaseError(f"{path}: zip: expected a list of groups, each a mapping of keys to lists of one length")
+    grid = _mapping(path, "grid", data.get("grid") or {})
+    axes = [_axis(path, "grid", {key: values}) for key, values in grid.items()]
+    for i, group in enumerate(groups, 1):
+        axes.append(_axis(path, f"zip group {i}", _mapping(path, f"zip group {i}", group)))
+    return axes
+
+
+def _axis(path: Path, where: str, values: dict) -> Axis:
+    if not values:
+        raise CaseError(f"{path}: {where} is empty")
+    for key, vals in values.items():
+        if not isinstance(vals, list):
+            raise CaseError(f"{path}: {where} key '{key}': expected a list of values, got {vals!r}")
+        if not vals:
+            raise CaseError(f"{path}: {where} key '{key}': the list is empty; give at least one value")
+    lengths = {key: len(vals) for key, vals in values.items()}
+    if len(set(lengths.values())) > 1:
+        listed = ", ".join(f"{key} has {n}" for key, n in lengths.items())
+        raise CaseError(f"{path}: {where}: lists of unequal length ({listed}); the keys of a zip group vary together")
+    return Axis(values)
+
+
+def _check_names(path: Path, overrides: dict, axes: list[Axis]) -> None:
+    """Each key once, and each gives sweep.nc a name of its own."""
+    keys = [key for axis in axes for key in axis.values]
+    every = [*overrides, *keys]
+    for key in every:
+        if every.count(key) > 1:
+            raise CaseError(f"{path}: key '{key}' is given more than once across set, grid and zip")
+    names = [dim_name(key) for key in keys]
+    for key, name in zip(keys, names):
+        if names.count(name) > 1 or name in RESERVED:
+            why = "taken by another key" if names.count(name) > 1 else "reserved"
+            raise CaseError(f"{path}: key '{key}': sweep.nc names each key by its last part, and '{name}' is {why}")
+
+
+def _label(value) -> Any:
+    """A grid value as a coordinate value: scalars as they are, anything else as flow YAML (JSON)."""
+    return value if isinstance(value, (bool, int, float, str)) else json.dumps(value)
+
+
+def _describe(values: dict) -> str:
+    return ", ".join(f"{key} = {_label(value)}" for key, value in values.items())
+
+
+def _run(path: Path, base_data: dict, overrides: dict, axes: list[Axis], index: tuple[int, ...]) -> Run:
+    values = {key: value for axis, i in zip(axes, index) for key, value in axis.point(i).items()}
+    where = f"{path} [{_describe(values)}]" if values else str(path)
+    data = copy.deepcopy(base_data)
+    for key, value in {**overrides, **values}.items():
+        try:
+            _set_path(data, key.split("."), value)
+        except (AttributeError, IndexError, TypeError):
+            raise CaseError(f"{where}: key '{key}' does not name a setting of the case") from None
+    case = case_from_dict(data, where)
+    try:
+        compose(case)
+    except CaseError as exc:
+        raise CaseError(f"{where}: {exc}") from None
+    rid = run_id(case)
+    return Run(rid, index, values, case.model_copy(update={"name": rid}))
+
+
+def run_id(case: Case) -> str:
+    """First 12 hex digits of the sha256 of the resolved case without its name: the id is the
+    content, so a sweep run again, or reordered, maps each case to the files it already has."""
+    data = case.to_dict()
+    del data["name"]
+    return hashlib.sha256(yaml.safe_dump(data, sort_keys=True).encode()).hexdigest()[:12]
+
+
+def _check_distinct(path: Path, runs: list[Run]) -> None:
+    seen: dict[str, Run] = {}
+    for run in runs:
+        if run.id in seen:
+            raise CaseError(f"{path}: [{_describe(seen[run.id].values)}] and [{_describe(run.values)}] "
+                            "resolve to the same case")
+        seen[run.id] = run
+
+
+# ---------------------------------------------------------------------------------------------
+# the manifest
+
+
+def write_atomic(path: Path, data: str | bytes) -> None:
+    """Write through a temporary file in the same folder and a rename: a reader, or a sweep
+    killed mid-write, never sees half a file."""
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+    try:
+        if isinstance(data, bytes):
+            tmp.write_bytes(data)
+        else:
+            tmp.write_text(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+@dataclass
+class Record:
+    id: str
+    index: list[int]
+    values: dict[str, Any]
+    log: str  # relative to the sweep folder
+    status: str = "pending"
+    wall_time_s: float | None = None  # of the child process, start-up included
+    message: str = ""
+
+
+@dataclass
+class Manifest:
+    path: Path
+    sweep: str
+    axes: list[dict[str, list]]  # Axis.values of each axis
+    runs: dict[str, Record]
+
+    @classmethod
+    def load(cls, out_dir: Path) -> Manifest:
+        path = Path(out_dir) / "manifest.json"
+        if not path.is_file():
+            raise CaseError(f"{out_dir}: no manifest.json: not a sweep folder")
+        data = json.loads(path.read_text())
+        return cls(path, data["sweep"], data["axes"], {r["id"]: Record(**r) for r in data["runs"]})
+
+    def save(self) -> None:
+        runs = [asdict(record) for record in self.runs.values()]
+        write_atomic(self.path, json.dumps({"sweep": self.sweep, "axes": self.axes, "runs": runs}, indent=1))
+
+    def update(self, run_id: str, **fields) -> None:
+        for name, value in fields.items():
+            setattr(self.runs[run_id], name, value)
+        self.save()
+
+    def tally(self) -> str:
+        counts = Counter(record.status for record in self.runs.values())
+        return f"{len(self.runs)} runs: " + ", ".join(f"{counts[s]} {s}" for s in STATUSES if counts[s])
+
+
+def _dataset_status(path: Path) -> tuple[str | None, str]:
+    """(status, message) a run dataset ends with, (None, '') without a readable one."""
+    try:
+        with netCDF4.Dataset(path) as ds:
+            return ds.getncattr("status"), ds.getncattr("message")
+    except (OSError, AttributeError):
+        return None, ""
+
+
+def _finished(record: Record, out: Path) -> bool:
+    return record.status in FINAL and _dataset_status(out / "runs" / f"{record.id}.nc")[0] == record.status
+
+
+def _prepare(sweep: Sweep, out: Path) -> Manifest:
+    """Folders, case files and the manifest; a run keeps its old record only if it finished."""
+    for sub in ("cases", "runs", "logs"):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    for stale in itertools.chain(out.glob("*.tmp"), (out / "cases").glob("*.tmp")):
+        stale.unlink()  # left by a sweep killed inside write_atomic
+    before = Manifest.load(out).runs if (out / "manifest.json").exists() else {}
+    records = {}
+    for run in sweep.runs:
+        old = before.get(run.id)
+        fresh = Record(run.id, list(run.index), run.values, f"logs/{run.id}.log")
+        records[run.id] = replace(old, index=fresh.index, values=run.values) if old and _finished(old, out) else fresh
+        case_file = out / "cases" / f"{run.id}.yaml"
+        if not case_file.exists():
+            write_atomic(case_file, run.case.to_yaml())
+    manifest = Manifest(out / "manifest.json", str(sweep.path), [axis.values for axis in sweep.axes], records)
+    manifest.save()
+    return manifest
+
+
+@contextmanager
+def _folder_lock(out: Path) -> Iterator[None]:
+    """One sweep at a time per folder: two would run the same runs into the same files."""
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / ".lock", "w") as fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise CaseError(f"{out}: another sweep is running in this folder") from None
+        yield
+
+
+def status_table(out_dir: str | Path) -> Table:
+    """The manifest of a sweep folder as a table: one row per run."""
+    manifest = Manifest.load(Path(out_dir))
+    keys = [key for axis in manifest.axes for key in axis]
+    table = Table("run", *keys, "status", "wall (s)", "message", "log", title=f"{manifest.sweep}: {manifest.tally()}")
+    for r in manifest.runs.values():
+        wall = f"{r.wall_time_s:.1f}" if r.wall_time_s is not None else ""
+        table.add_row(r.id, *(str(_label(r.values[key])) for key in keys), Text(r.status, STYLE[r.status]),
+                      wall, Text(r.message), r.log)
+    return table
+
+
+# ---------------------------------------------------------------------------------------------
+# one run, in a child process
+
+
+@dataclass(frozen=True)
+class Job:
+    run_id: str
+    case_file: str
+    runs_dir: str
+    log_file: str
+    timeout: float | None
+    single_thread: bool  # NUMBA_NUM_THREADS=1: other runs share the cores
+
+    @property
+    def dataset(self) -> Path:
+        return Path(self.runs_dir) / f"{self.run_id}.nc"
+
+
+@dataclass(frozen=True)
+class Ended:
+    status: str
+    message: str
+    wall_time_s: float
+
+
+def _die_with_parent() -> None:
+    """Linux: SIGTERM this process when its parent dies, so a killed sweep stops its pool
+    workers and they their runs (a run then finishes its dataset as interrupted)."""
+    if _LIBC is not None:
+        _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def execute(job: Job) -> Ended:
+    """Run one case as ``python -m sphflow run`` with its output logged, within the timeout.
+
+    The log file stays locked while the child lives (the child holds it as stdout), so a
+    rerun of a run whose child outlived a killed sweep waits for it instead of writing the
+    same files beside it."""
+    start = time.perf_counter()
+    env = {**os.environ, **({"NUMBA_NUM_THREADS": "1"} if job.single_thread else {})}
+    cmd = [sys.executable, "-m", "sphflow", "run", job.case_file, "--out", job.runs_dir]
+    with open(job.log_file, "a") as log:
+        fcntl.flock(log, fcntl.LOCK_EX)
+        log.truncate(0)
+        log.write(shlex.join(cmd) + "\n")
+        log.flush()
+        for leftover in (job.dataset, job.dataset.with_name(job.dataset.name + ".part")):
+            leftover.unlink(missing_ok=True)  # the files of a run are those of its last attempt
+        child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                 preexec_fn=_die_with_parent)
+        code = _wait(child, job.timeout)
+    job.dataset.with_name(job.dataset.name + ".part").unlink(missing_ok=True)  # of a crashed child
+    status, message = _outcome(job, code)
+    return Ended(status, message, time.perf_counter() - start)
+
+
+def _wait(child: subprocess.Popen, timeout: float | None) -> int | None:
+    """The child's exit code, or None if it ran over ``timeout``: then SIGTERM lets it finish
+    its dataset as interrupted, and SIGKILL follows if it does not within TERM_GRACE_S."""
+    try:
+        return child.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        child.terminate()
+        try:
+            child.wait(timeout=TERM_GRACE_S)
+        except subprocess.TimeoutExpired:
+            child.kill()
+            child.wait()
+        return None
+
+
+def _outcome(job: Job, code: int | None) -> tuple[str, str]:
+    if code is None:
+        return "failed", f"timed out after {job.timeout:g} s"
+    status, message = _dataset_status(job.dataset)
+    if code in EXIT_STATUS and status == EXIT_STATUS[code]:
+        return status, message
+    return "failed", f"sphflow run exited with status {code}; see the log"
+
+
+# ---------------------------------------------------------------------------------------------
+# running a sweep
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path, workers: int | None = None, scheduler: str | None = None,
+              dask_local: int | None = None, timeout: float | None = None, progress: bool = False) -> Manifest:
+    """Run the runs of ``sweep`` not yet finished in ``out_dir``, then write its sweep.nc.
+
+    A run whose manifest status and dataset both say completed (or diverged: a rerun would
+    only diverge again) is skipped; failed, interrupted, pending and running ones run again.
+    Runs go to a local pool of ``workers`` processes (default: one per core), to the Dask
+    scheduler at ``scheduler``, or to a LocalCluster of ``dask_local`` workers started here.
+    A run over ``timeout`` seconds is stopped and marked failed."""
+    _check_options(workers, scheduler, dask_local, timeout)
+    out = Path(out_dir).resolve()
+    with _folder_lock(out):
+        manifest = _prepare(sweep, out)
+        todo = [run for run in sweep.runs if manifest.runs[run.id].status == "pending"]
+        if todo:
+            _warm_up(todo)
+            pool_size = min(workers or os.cpu_count() or 1, len(todo))
+            with _executor(pool_size, scheduler, dask_local) as (executor, slots), \
+                    _progress(len(todo), progress) as advance:
+                single = min(slots, len(todo)) > 1
+                jobs = [_job(out, run, timeout, single) for run in todo]
+                _drive(manifest, jobs, executor, slots, advance)
+        combine(out)
+    return manifest
+
+
+def _check_options(workers, scheduler, dask_local, timeout) -> None:
+    if scheduler is not None and dask_local is not None:
+        raise CaseError("--scheduler and --dask-local exclude each other: use one Dask cluster")
+    if workers is not None and (scheduler is not None or dask_local is not None):
+        raise CaseError("--workers sizes the local pool; a Dask cluster runs one run per worker thread")
+    for name, value in (("--workers", workers), ("--dask-local", dask_local), ("--timeout", timeout)):
+        if value is not None and value <= 0:
+            raise CaseError(f"{name} must be positive (got {value})")
+
+
+def _loop_key(model) -> tuple:
+    """What the generated pair loop of a model depends on (codegen.LoopSpec), plus its forces."""
+    case = model.case
+    viscous = case.physics.viscous.name if model.viscous is not None else None
+    return (model.dim, case.discretization.kernel.name, viscous, model.density_diffusion > 0,
+            tuple(force.name for force in case.physics.forces))
+
+
+def _warm_up(runs: list[Run]) -> None:
+    """Compile (or load) each distinct pair loop once, here, so the runs load it from numba's
+    disk cache instead of compiling the same code side by side."""
+    from .simulation import warm_up  # imports numba: only when runs are about to start
+
+    models = {}
+    for run in runs:
+        model = compose(run.case)
+        models.setdefault(_loop_key(model), model)
+    for model in models.values():
+        warm_up(model)
+
+
+def _job(out: Path, run: Run, timeout: float | None, single_thread: bool) -> Job:
+    return Job(run.id, str(out / "cases" / f"{run.id}.yaml"), str(out / "runs"),
+               str(out / "logs" / f"{run.id}.log"), timeout, single_thread)
+
+
+@contextmanager
+def _executor(workers: int, scheduler: str | None, dask_local: int | None) -> Iterator[tuple[Executor, int]]:
+    """Where runs go and how many may run at once."""
+    if scheduler is None and dask_local is None:
+        # spawn: numba's threading layer and fork do not mix
+        pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_die_with_parent)
+        try:
+            yield pool, workers
+        finally:
+            pool.shutdown(wait=False, cancel_futures=True)
+        return
+    with _dask_client(scheduler, dask_local) as client:
+        yield client.get_executor(pure=False), max(1, sum(client.nthreads().values()))
+
+
+@contextmanager
+def _dask_client(scheduler: str | None, dask_local: int | None):
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise CaseError("--scheduler and --dask-local need dask.distributed: pip install distributed") from None
+    if scheduler is not None:
+        try:
+            client = Client(scheduler)
+        except OSError as exc:
+            raise CaseError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+        with client:
+            yield client
+        return
+    with LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        yield client
+
+
+@contextmanager
+def _progress(total: int, enabled: bool) -> Iterator[Callable[[str], None]]:
+    """Yields ``advance(status)``; with ``enabled``, a bar of runs done, their outcomes and
+    an ETA on stderr."""
+    if not enabled:
+        yield lambda status: None
+        return
+    bar = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[tally]}"),
+                   TimeElapsedColumn(), TimeRemainingColumn(), console=Console(stderr=True))
+    task = bar.add_task("sweep", total=total, tally="")
+    ended: Counter = Counter()
+
+    def advance(status: str) -> None:
+        ended[status] += 1
+        bar.update(task, advance=1, tally=", ".join(f"{n} {s}" for s, n in ended.items()))
+
+    with bar:
+        yield advance
+
+
+def _drive(manifest: Manifest, jobs: list[Job], executor: Executor, slots: int,
+           advance: Callable[[str], None]) -> None:
+    """Keep ``slots`` runs in flight, so a run marked running is one, and record each end."""
+    queue: deque[Job] = deque(jobs)
+    flying: dict = {}
+    try:
+        while queue or flying:
+            while queue and len(flying) < slots:
+                job = queue.popleft()
+                flying[executor.submit(execute, job)] = job.run_id
+                manifest.update(job.run_id, status="running")
+            done, _ = wait(flying, return_when=FIRST_COMPLETED)
+            for future in done:
+                run_id = flying.pop(future)
+                manifest.update(run_id, **_ended(future))
+                advance(manifest.runs[run_id].status)
+    finally:
+        for run_id in flying.values():
+            manifest.update(run_id, status="interrupted", message="the sweep stopped before this run ended")
+
+
+def _ended(future) -> dict:
+    try:
+        return asdict(future.result())
+    except Exception as exc:  # the worker itself failed: a lost Dask worker, a broken pool
+        return {"status": "failed", "message": f"worker error: {exc!r}"}
+
+
+# ---------------------------------------------------------------------------------------------
+# the combined dataset
+
+
+def combine(out_dir: str | Path) -> Path:
+    """Write ``DIR/sweep.nc`` from the manifest and the run datasets; returns its path.
+
+    Dimensions are the sweep's axes and ``time``. ``time`` is the *union* of the runs' output
+    times, each snapped to 12 significant digits so that 3 x 0.02 and 6 x 0.01 are one time;
+    a run holds NaN at the times it did not record (a coarser output.every, or an early end).
+    The union rather than the common times, so no recorded frame is dropped; all runs share
+    t = 0 and their t_end. Costs are the run datasets' own (wall time without start-up)."""
+    out = Path(out_dir)
+    manifest = Manifest.load(out)
+    runs = {}
+    for run_id in manifest.runs:
+        path = out / "runs" / f"{run_id}.nc"
+        if path.exists():
+            runs[run_id] = _open_run(path)
+    return write_dataset(_grid_dataset(manifest, runs), out / "sweep.nc")
+
+
+def _snap(t: np.ndarray) -> np.ndarray:
+    return np.array([float(f"{x:.12g}") for x in t])
+
+
+def _open_run(path: Path) -> xr.Dataset:
+    """The run's scalars over time (snapshots left on disk) with its attributes."""
+    with xr.open_dataset(path) as ds:
+        scalars = ds[[name for name, var in ds.data_vars.items() if var.dims == ("time",)]].load()
+    return scalars.assign_coords(time=_snap(scalars.time.values))
+
+
+def _over_grid(records: list[Record], shape: tuple, value_of: Callable[[Record], Any], fill,
+               dtype=float, tail: tuple = ()) -> np.ndarray:
+    """An array over the grid (and ``tail``): each run's cell from ``value_of``, ``fill`` where it gives None."""
+    out = np.full(shape + tail, fill, dtype=dtype)
+    for record in records:
+        value = value_of(record)
+        if value is not None:
+            out[tuple(record.index)] = value
+    return out
+
+
+def _grid_dataset(manifest: Manifest, runs: dict[str, xr.Dataset]) -> xr.Dataset:
+    axes = [Axis(values) for values in manifest.axes]
+    dims = tuple(axis.name for axis in axes)
+    shape = tuple(len(axis) for axis in axes)
+    records = list(manifest.runs.values())
+    times = np.unique(np.concatenate([ds.time.values for ds in runs.values()])) if runs else np.zeros(0)
+    on_times = {run_id: ds.reindex(time=times) for run_id, ds in runs.items()}
+    variables = {}
+    for name in dict.fromkeys(name for ds in runs.values() for name in ds.data_vars):
+        first = next(ds[name] for ds in runs.values() if name in ds)
+        values = _over_grid(records, shape, lambda r: on_times[r.id][name].values if name in on_times.get(r.id, ()) else None,
+                            np.nan, tail=(len(times),))
+        variables[name] = (dims + ("time",), values, first.attrs)
+    attrs = dict.fromkeys(name for ds in runs.values() for name in ds.attrs if name.startswith("reference_"))
+    for name in [*COSTS, *attrs]:
+        values = _over_grid(records, shape, lambda r: runs[r.id].attrs.get(name) if r.id in runs else None, np.nan)
+        variables[name] = (dims, values, {"units": COSTS[name]} if name in COSTS else {})
+    variables["status"] = (dims, _over_grid(records, shape, lambda r: r.status, "", object), {})
+    variables["run_id"] = (dims, _over_grid(records, shape, lambda r: r.id, "", object), {})
+    coords = {"time": ("time", times, {"units": "s", "long_name": "simulated time"})}
+    for axis in axes:
+        for key, values in axis.values.items():
+            coords[dim_name(key)] = (axis.name, np.asarray([_label(v) for v in values]), {"sweep_key": key})
+    return xr.Dataset(variables, coords, {"title": "sphflow sweep", "sweep": manifest.sweep,
+                                          "time_sampling": "union of the runs' output times; NaN where a run did not record"})
