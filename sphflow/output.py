@@ -32,7 +32,9 @@ class Recorder:
         t = self.ds.createVariable("time", "f8", ("time",))
         t.units, t.long_name = "s", "simulated time"
         for name, var in variables.items():
-            nc = self.ds.createVariable(name, "f8", ("time",), fill_value=np.nan)
+            for axis, values in var.coords.items():
+                self._axis(axis, values)
+            nc = self.ds.createVariable(name, "f8", ("time", *var.coords), fill_value=np.nan)
             nc.units, nc.long_name = var.units, var.long_name
         self.snapshots = snapshot_shape is not None
         if self.snapshots:
@@ -45,6 +47,13 @@ class Recorder:
                 nc.units, nc.long_name = units, long_name
         self._set_attrs({**attrs, "status": "running"})
         self.ds.sync()
+
+    def _axis(self, name: str, values: np.ndarray) -> None:
+        """A fixed coordinate of profiles (created once, shared by the profiles that use it)."""
+        if name in self.ds.dimensions:
+            return
+        self.ds.createDimension(name, len(values))
+        self.ds.createVariable(name, "f8", (name,))[:] = values
 
     @property
     def frames(self) -> int:

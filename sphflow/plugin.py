@@ -240,20 +240,30 @@ class Frame:
 
 @dataclass(frozen=True)
 class Variable:
-    """One recorded scalar: its units and a one-line description."""
+    """One recorded quantity: units, a one-line description and, for a profile, its own axes.
+
+    ``coords`` maps each extra dimension (recorded after ``time``) to its fixed coordinate
+    values, e.g. ``{"axis_s": s}`` for a line profile; scalars have none.
+    """
 
     units: str
     long_name: str
+    coords: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 class Diagnostic(Protocol):
-    """Named scalars computed from a Frame at output times (outside the hot path)."""
+    """Named scalars or profiles computed from a Frame at output times (outside the hot path).
+
+    ``opts`` is the diagnostic's own options model, validated from the case's
+    ``output.diagnostics`` entry.
+    """
 
     name: str
+    options: type[Options]
 
-    def variables(self, dim: int) -> dict[str, Variable]: ...
+    def variables(self, dim: int, opts: Any) -> dict[str, Variable]: ...
 
-    def compute(self, frame: Frame) -> dict[str, float]: ...
+    def compute(self, frame: Frame, opts: Any) -> dict[str, float | np.ndarray]: ...
 
 
 def energy_units(dim: int) -> str:

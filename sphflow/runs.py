@@ -27,10 +27,15 @@ class RunResult:
     n_particles: int
 
 
+def _diagnostics(model: Model):
+    """(plugin, validated options) of every diagnostic the case records."""
+    return list(zip(model.diagnostics, (c.opts for c in model.case.output.diagnostics)))
+
+
 def _variables(model: Model) -> dict:
     out = {}
-    for diag in model.diagnostics:
-        out.update(diag.variables(model.dim))
+    for diag, opts in _diagnostics(model):
+        out.update(diag.variables(model.dim, opts))
     return out
 
 
@@ -94,8 +99,8 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
 
     def on_frame(frame: Frame) -> None:
         values = {}
-        for diag in model.diagnostics:
-            values.update(diag.compute(frame))
+        for diag, opts in _diagnostics(model):
+            values.update(diag.compute(frame, opts))
         snapshot = None
         if case.output.snapshots:
             order = P.in_creation_order()

@@ -62,6 +62,6 @@ def test_theoretical_dissipation_rates_on_the_linear_field():
     frame, ref = initial_frame(20, "monaghan_gingold")
     from sphflow_std.diagnostics.dissipation import DIAGNOSTIC
 
-    rates = DIAGNOSTIC.compute(frame)
+    rates = DIAGNOSTIC.compute(frame, None)
     assert rates["dissipation_2muDD"] == pytest.approx(ref["dEk_dt_0"], rel=1e-10)
     assert rates["dissipation_mu_gradu2"] == pytest.approx(ref["morris_rate_0"], rel=1e-10)

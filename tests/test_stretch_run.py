@@ -49,10 +49,19 @@ def test_mg_dissipates_more_than_morris(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("resolution", [20, 40, 80, 160])
-def test_default_case_is_stable_at_every_resolution(tmp_path, resolution):
-    with run(tmp_path, f"discretization.resolution={resolution}", "output.every=0.1") as ds:
-        assert ds.attrs["status"] == "completed"
-        ek = ds.kinetic_energy / ds.kinetic_energy[0]
-        assert (np.diff(ds.kinetic_energy) < 0).all()
-        assert 0.13 < float(ek[-1]) < 0.16  # PHYSICS.md 5.4: 0.142-0.149 at L/dx = 40-80
+def test_default_case_is_stable_and_converges_from_20_to_160(tmp_path):
+    """Default settings (delta-SPH off) at L/dx = 20, 40, 80, 160: every run completes with E_k
+    decreasing; E_k(1) rises monotonically with resolution towards the delta = 0.1 value 0.148
+    (first-order convergence of the fixed-h/dx scheme); at L/dx = 80 the history matches the
+    independent delta = 0 run of PHYSICS.md 5.4 (0.784 / 0.553 / 0.330 / 0.211 / 0.142)."""
+    ek1 = []
+    for resolution in (20, 40, 80, 160):
+        with run(tmp_path / str(resolution), f"discretization.resolution={resolution}", "output.every=0.05") as ds:
+            assert ds.attrs["status"] == "completed"
+            assert (np.diff(ds.kinetic_energy) < 0).all()
+            ek = ds.kinetic_energy / ds.kinetic_energy[0]
+            ek1.append(float(ek[-1]))
+            if resolution == 80:
+                np.testing.assert_allclose(ek.sel(time=TIMES, method="nearest"),
+                                           [0.784, 0.553, 0.330, 0.211, 0.142], atol=0.005)
+    assert ek1 == sorted(ek1) and ek1[-1] < 0.15, ek1

@@ -6,19 +6,20 @@ The gradient is the renormalised SPH one, exact for linear fields even at the fr
 """
 import numpy as np
 
-from sphflow.plugin import Variable, power_units
+from sphflow.plugin import Options, Variable, power_units
 
 
 class Dissipation:
     name = "dissipation"
+    options = Options
 
-    def variables(self, dim):
+    def variables(self, dim, opts):
         return {
             "dissipation_2muDD": Variable(power_units(dim), "-2 mu int D:D dV from the particle velocity field"),
             "dissipation_mu_gradu2": Variable(power_units(dim), "-mu int |grad u|^2 dV from the particle velocity field"),
         }
 
-    def compute(self, frame):
+    def compute(self, frame, opts):
         grad = frame.velocity_gradient()
         strain = 0.5 * (grad + grad.transpose(0, 2, 1))
         vol = frame.volume

@@ -4,20 +4,21 @@ P_V = sum_i m_i u_i . a_visc_i is the paper's "dEk/dt evaluated using <div V>" (
 """
 import numpy as np
 
-from sphflow.plugin import Variable, energy_units, power_units
+from sphflow.plugin import Options, Variable, energy_units, power_units
 
 
 class Energy:
     name = "energy"
+    options = Options
 
-    def variables(self, dim):
+    def variables(self, dim, opts):
         return {
             "kinetic_energy": Variable(energy_units(dim), "kinetic energy 1/2 sum m |u|^2"),
             "dEk_dt": Variable(power_units(dim), "rate of change of kinetic energy sum m u.a (all terms)"),
             "viscous_power": Variable(power_units(dim), "viscous power P_V = sum m u.a_visc"),
         }
 
-    def compute(self, frame):
+    def compute(self, frame, opts):
         mv = frame.m[:, None] * frame.v
         return {
             "kinetic_energy": 0.5 * float(np.sum(mv * frame.v)),

@@ -1,7 +1,7 @@
 """Linear and angular momentum: what MG conserves exactly and Morris only in part."""
 import numpy as np
 
-from sphflow.plugin import Variable
+from sphflow.plugin import Options, Variable
 
 
 def _units(dim, extra):
@@ -11,8 +11,9 @@ def _units(dim, extra):
 
 class Momentum:
     name = "momentum"
+    options = Options
 
-    def variables(self, dim):
+    def variables(self, dim, opts):
         out = {f"momentum_{'xyz'[k]}": Variable(_units(dim, ""), f"linear momentum, {'xyz'[k]}") for k in range(dim)}
         if dim == 2:
             out["angular_momentum"] = Variable(_units(dim, "2"), "angular momentum about the origin")
@@ -20,7 +21,7 @@ class Momentum:
             out.update({f"angular_momentum_{'xyz'[k]}": Variable(_units(dim, "2"), f"angular momentum about the origin, {'xyz'[k]}") for k in range(3)})
         return out
 
-    def compute(self, frame):
+    def compute(self, frame, opts):
         mv = frame.m[:, None] * frame.v
         out = {f"momentum_{'xyz'[k]}": float(mv[:, k].sum()) for k in range(frame.dim)}
         if frame.dim == 2:
