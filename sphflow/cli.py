@@ -8,35 +8,26 @@ from typing import List, Optional
 
 import numpy as np
 import typer
-from rich.console import Console
 from rich.table import Table
 
-from . import registry
+from . import cli_runner, registry
 from .compose import Model, compose
-from .config import Case, CaseError, load_case, parse_overrides
+from .config import Case, load_case, parse_overrides
+from .console import BAD_INPUT, bad_input, err, fail, out
 
-EXIT = {"completed": 0, "bad input": 2, "diverged": 3, "interrupted": 130}
+EXIT = {"completed": 0, "bad input": BAD_INPUT, "diverged": 3, "interrupted": 130}
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="Plugin-based SPH for viscous free-surface flows.")
 analyze_app = typer.Typer(no_args_is_help=True, help="Continuous-form analysis of the SPH operators.")
 app.add_typer(analyze_app, name="analyze")
-out = Console()
-err = Console(stderr=True)
 
 SetOption = typer.Option(None, "--set", help="override a case key: KEY=VALUE, KEY a dotted path (repeatable)")
 
 
-def _fail(message: str) -> None:
-    err.print(f"[bold red]error:[/] {message}", highlight=False, markup=True, soft_wrap=True)
-    raise typer.Exit(EXIT["bad input"])
-
-
 def _load(case_file: Path, sets: list[str] | None) -> tuple[Case, Model]:
-    try:
+    with bad_input():
         case = load_case(case_file, parse_overrides(sets or []))
         return case, compose(case)
-    except CaseError as exc:
-        _fail(str(exc))
 
 
 @app.command()
@@ -140,12 +131,16 @@ def analyze_surface(
     try:
         k = registry.get("kernel", kernel)
     except registry.UnknownPlugin as exc:
-        _fail(f"--kernel: {exc}")
+        fail(f"--kernel: {exc}")
     ds = surface_tensors(k, dim, np.linspace(0.0, k.support, points))
     print(write_dataset(ds, out_file))
     if plot is not None:
         plot_surface_tensors(ds, plot)
         print(plot)
+
+
+for command in (cli_runner.sweep, cli_runner.status, cli_runner.report):
+    app.command()(command)
 
 
 def main() -> None:

@@ -5,27 +5,12 @@ imported inside the commands, so other commands do not pay for xarray and matplo
 """
 from __future__ import annotations
 
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Optional
 
 import typer
-from rich.console import Console
 
-from .config import CaseError
-
-out = Console()
-err = Console(stderr=True)
-
-
-@contextmanager
-def _bad_input():
-    """A CaseError becomes one message on stderr and exit status 2, without a traceback."""
-    try:
-        yield
-    except CaseError as exc:
-        err.print(f"[bold red]error:[/] {exc}", highlight=False, markup=True, soft_wrap=True)
-        raise typer.Exit(2) from None
+from .console import bad_input, err, out
 
 
 def _exit_status(manifest) -> int:
@@ -49,7 +34,7 @@ def sweep(
     Exit status: 0 all runs completed, 3 some diverged, 1 some failed, 2 bad input."""
     from .runner import load_sweep, run_sweep
 
-    with _bad_input():
+    with bad_input():
         manifest = run_sweep(load_sweep(sweep_file), out_dir or Path("sweeps") / sweep_file.stem, workers=workers,
                              scheduler=scheduler, dask_local=dask_local, timeout=timeout, progress=err.is_terminal)
     err.print(manifest.tally())
@@ -61,7 +46,7 @@ def status(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
     """Print the manifest of a sweep folder: each run's grid values, status, wall time and log."""
     from .runner import status_table
 
-    with _bad_input():
+    with bad_input():
         out.print(status_table(sweep_dir))
 
 
@@ -71,7 +56,7 @@ def report(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
     Writes DIR/report.md and DIR/pareto.png and prints the tables."""
     from .report import make_report, report_tables
 
-    with _bad_input():
+    with bad_input():
         paths = make_report(sweep_dir)
         for table in report_tables(sweep_dir):
             out.print(table)

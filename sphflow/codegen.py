@@ -8,7 +8,7 @@ imported by their entry-point targets, writes it once under the cache folder and
 
 The template language is two line-level rules and one expression rule:
 ``#@if NAME`` / ``#@else`` / ``#@endif`` keep or drop lines; a line ending in ``#@each`` is
-repeated for each dimension with ``@k`` replaced by 0..dim-1; ``@sum(e)`` becomes
+repeated for each dimension with ``@k`` replaced by 0..dim-1 (``#@each_but_last``: 0..dim-2); ``@sum(e)`` becomes
 ``(e_0 + e_1 + ...)`` and ``@any(e)`` becomes ``(e_0 or e_1 ...)``. The loop then keeps its vectors in scalar locals, as hand-written code.
 """
 from __future__ import annotations
@@ -65,9 +65,11 @@ def render(template: str, dim: int, flags: dict[str, bool], fields: dict[str, st
         if not all(keep):
             continue
         line = _REDUCE.sub(lambda mt: "(" + _JOIN[mt.group(1)].join(mt.group(2).replace("@k", str(k)) for k in range(dim)) + ")", line)
-        if line.rstrip().endswith("#@each"):
-            body = line.rstrip()[: -len("#@each")].rstrip()
-            out.extend(body.replace("@k", str(k)) for k in range(dim))
+        for tag, count in (("#@each_but_last", dim - 1), ("#@each", dim)):
+            if line.rstrip().endswith(tag):
+                body = line.rstrip()[: -len(tag)].rstrip()
+                out.extend(body.replace("@k", str(k)) for k in range(count))
+                break
         else:
             out.append(line)
     return "\n".join(out) + "\n"

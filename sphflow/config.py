@@ -146,7 +146,9 @@ class Case(Strict):
 def _set_path(data: dict, path: list[str], value) -> None:
     node = data
     for part in path[:-1]:
-        if isinstance(node, list) and part.isdigit():
+        if isinstance(node, list):
+            if not (part.isdigit() and int(part) < len(node)):
+                raise CaseError(f"--set {'.'.join(path)}: '{part}' is not an index of that list (0..{len(node) - 1})")
             node = node[int(part)]
             continue
         child = node.get(part)
@@ -155,7 +157,9 @@ def _set_path(data: dict, path: list[str], value) -> None:
         elif not isinstance(child, (dict, list)):
             child = node[part] = {}
         node = child
-    if isinstance(node, list) and path[-1].isdigit():
+    if isinstance(node, list):
+        if not (path[-1].isdigit() and int(path[-1]) < len(node)):
+            raise CaseError(f"--set {'.'.join(path)}: '{path[-1]}' is not an index of that list (0..{len(node) - 1})")
         node[int(path[-1])] = value
     else:
         node[path[-1]] = value

@@ -75,55 +75,6 @@ class CellList:
         _bin(x, lo, 1.0 / cell, shape, self.coord, self.start[: ncell + 1], self.order)
 
 
-@njit(cache=True)
-def _neighbour_cell(coord, i, o, shape):
-    """Linear index of the o-th of the 3**dim cells around particle i's cell; -1 outside."""
-    c = 0
-    for k in range(coord.shape[1]):
-        nk = coord[i, k] + (o // 3**k) % 3 - 1
-        if nk < 0 or nk >= shape[k]:
-            return -1
-        c = c * shape[k] + nk
-    return c
-
-
-@njit(cache=True)
-def _candidates(i, x, r2max, coord, shape, start, order, nbr, write_at):
-    """Neighbours of i within sqrt(r2max), written from nbr[write_at] if write_at >= 0."""
-    dim = x.shape[1]
-    count = 0
-    for o in range(3**dim):
-        c = _neighbour_cell(coord, i, o, shape)
-        if c < 0:
-            continue
-        for kk in range(start[c], start[c + 1]):
-            j = order[kk]
-            if j == i:
-                continue
-            r2 = 0.0
-            for k in range(dim):
-                d = x[i, k] - x[j, k]
-                r2 += d * d
-            if r2 < r2max:
-                if write_at >= 0:
-                    nbr[write_at + count] = j
-                count += 1
-    return count
-
-
-@njit(parallel=True, cache=True)
-def _count(x, r2max, coord, shape, start, order, offsets):
-    dummy = np.zeros(1, np.int32)
-    for i in prange(x.shape[0]):
-        offsets[i + 1] = _candidates(i, x, r2max, coord, shape, start, order, dummy, -1)
-
-
-@njit(parallel=True, cache=True)
-def _fill(x, r2max, coord, shape, start, order, offsets, nbr):
-    for i in prange(x.shape[0]):
-        _candidates(i, x, r2max, coord, shape, start, order, nbr, offsets[i])
-
-
 @njit(parallel=True, cache=True)
 def _max_displacement2(x, x_ref):
     worst = 0.0
@@ -139,7 +90,9 @@ def _max_displacement2(x, x_ref):
 class NeighbourList:
     """Candidate neighbours within ``radius * (1 + SKIN)`` in compressed rows, rebuilt on demand."""
 
-    def __init__(self, n: int, dim: int, radius: float):
+    def __init__(self, n: int, dim: int, radius: float, loops):
+        """``loops``: the generated module whose count/fill passes are specialised on dim."""
+        self.loops = loops
         self.radius = radius
         self.skin = SKIN * radius
         self.cells = CellList(n, dim, radius + self.skin)
@@ -159,12 +112,12 @@ class NeighbourList:
         self.cells.build(x)
         c = self.cells
         r2max = (self.radius + self.skin) ** 2
-        _count(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets)
+        self.loops.count_neighbours(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets)
         np.cumsum(self.offsets, out=self.offsets)
         total = int(self.offsets[-1])
         if self.nbr.shape[0] < total:
             self.nbr = np.zeros(int(total * 1.2) + 16, np.int32)
-        _fill(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets, self.nbr)
+        self.loops.fill_neighbours(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets, self.nbr)
         self.x_ref[:] = x
         self.valid = True
         self.builds += 1

@@ -45,7 +45,7 @@ class RightHandSide:
         ctx = OperatorContext(dim=phys.dim, h=phys.h, mu=phys.mu, rho0=phys.rho0, c0=phys.c0)
         self.vprm = op.parameters(ctx, viscous_options or op.options()) if op else np.zeros(1)
         self.forces = list(forces)
-        self.neighbours = NeighbourList(n, phys.dim, self.kernel.support * phys.h)
+        self.neighbours = NeighbourList(n, phys.dim, self.kernel.support * phys.h, self.loop)
         self.p = np.zeros(n)
         self.drho = np.zeros(n)
         self.acc = np.zeros((n, phys.dim))

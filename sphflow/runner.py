@@ -51,7 +51,7 @@ from rich.text import Text
 
 from .compose import compose
 from .config import Case, CaseError, _read_yaml, _set_path, case_from_dict
-from .output import write_dataset
+from .output import SNAPSHOT_FIELDS, write_dataset
 
 SWEEP_KEYS = ("base", "set", "grid", "zip")
 STATUSES = ("pending", "running", "completed", "failed", "diverged", "interrupted")
@@ -120,7 +120,10 @@ def load_sweep(path: str | Path) -> Sweep:
     overrides = _mapping(path, "set", data.get("set") or {})
     axes = _axes(path, data)
     _check_names(path, overrides, axes)
-    base_data, _ = _read_yaml(base)
+    try:
+        base_data, _ = _read_yaml(base)
+    except CaseError as exc:
+        raise CaseError(f"{path}: key 'base': {exc}") from None
     if not isinstance(base_data, dict):
         raise CaseError(f"{base}: a case file is a YAML mapping with keys {', '.join(Case.model_fields)}")
     runs = [_run(path, base_data, overrides, axes, index)
@@ -139,7 +142,8 @@ def _sweep_mapping(path: Path) -> dict:
             hint = f"did you mean '{close[0]}'? " if close else ""
             raise CaseError(f"{path}: unknown key '{key}': {hint}a sweep file has keys {', '.join(SWEEP_KEYS)}")
     if not isinstance(data.get("base"), str):
-        raise CaseError(f"{path}: key 'base': the path of the case file the runs start from, relative to the sweep file")
+        raise CaseError(f"{path}: key 'base': the path of the case file the runs start from, "
+                        "relative to the sweep file")
     return data
 
 
@@ -222,10 +226,14 @@ def _run(path: Path, base_data: dict, overrides: dict, axes: list[Axis], index: 
 
 
 def run_id(case: Case) -> str:
-    """First 12 hex digits of the sha256 of the resolved case without its name: the id is the
-    content, so a sweep run again, or reordered, maps each case to the files it already has."""
+    """First 12 hex digits of the sha256 of the resolved case (plugin options with their
+    defaults, no name): the id is the content, so a sweep run again, reordered or with a
+    default written out maps each case to the files it already has."""
     data = case.to_dict()
     del data["name"]
+    for key, _, choice in case.plugin_choices():
+        options = choice.opts.model_dump(mode="json") if choice.opts is not None else {}
+        _set_path(data, key.split("."), {"name": choice.name, **options})
     return hashlib.sha256(yaml.safe_dump(data, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -590,11 +598,13 @@ def _ended(future) -> dict:
 def combine(out_dir: str | Path) -> Path:
     """Write ``DIR/sweep.nc`` from the manifest and the run datasets; returns its path.
 
-    Dimensions are the sweep's axes and ``time``. ``time`` is the *union* of the runs' output
-    times, each snapped to 12 significant digits so that 3 x 0.02 and 6 x 0.01 are one time;
-    a run holds NaN at the times it did not record (a coarser output.every, or an early end).
-    The union rather than the common times, so no recorded frame is dropped; all runs share
-    t = 0 and their t_end. Costs are the run datasets' own (wall time without start-up)."""
+    Dimensions are the sweep's axes, then ``time`` and the axes of any profiles. ``time`` is
+    the *union* of the runs' output times, each snapped to 12 significant digits so that
+    3 x 0.02 and 6 x 0.01 are one time; a run holds NaN at the times it did not record (a
+    coarser output.every, or an early end). The union rather than the common times, so no
+    recorded frame is dropped; all runs share t = 0 and their t_end. A profile axis is the
+    union over runs in the same way (one axis when, as usual, every run samples the same
+    points). Costs are the run datasets' own (wall time without process start-up)."""
     out = Path(out_dir)
     manifest = Manifest.load(out)
     runs = {}
@@ -610,10 +620,11 @@ def _snap(t: np.ndarray) -> np.ndarray:
 
 
 def _open_run(path: Path) -> xr.Dataset:
-    """The run's scalars over time (snapshots left on disk) with its attributes."""
+    """The run's scalars and profiles over time, with its attributes; particle snapshots stay
+    on disk (their size changes with the resolution)."""
     with xr.open_dataset(path) as ds:
-        scalars = ds[[name for name, var in ds.data_vars.items() if var.dims == ("time",)]].load()
-    return scalars.assign_coords(time=_snap(scalars.time.values))
+        recorded = ds[[name for name in ds.data_vars if name not in SNAPSHOT_FIELDS]].load()
+    return recorded.assign_coords(time=_snap(recorded.time.values))
 
 
 def _over_grid(records: list[Record], shape: tuple, value_of: Callable[[Record], Any], fill,
@@ -627,28 +638,48 @@ def _over_grid(records: list[Record], shape: tuple, value_of: Callable[[Record],
     return out
 
 
+def _recorded(records: list[Record], shape: tuple, dims: tuple, aligned: dict[str, xr.Dataset]) -> dict:
+    """Each scalar and profile over the grid, NaN where a run has no dataset or no frame."""
+    out = {}
+    for name in dict.fromkeys(name for ds in aligned.values() for name in ds.data_vars):
+        first = next(ds[name] for ds in aligned.values() if name in ds)
+
+        def value_of(record):
+            ds = aligned.get(record.id)
+            return ds[name].values if ds is not None and name in ds else None
+
+        out[name] = (dims + first.dims, _over_grid(records, shape, value_of, np.nan, tail=first.shape), first.attrs)
+    return out
+
+
+def _per_run(records: list[Record], shape: tuple, dims: tuple, runs: dict[str, xr.Dataset]) -> dict:
+    """Costs and scene references (run dataset attributes), status and run id over the grid."""
+    references = dict.fromkeys(name for ds in runs.values() for name in ds.attrs if name.startswith("reference_"))
+    out = {}
+    for name in [*COSTS, *references]:
+        def value_of(record):
+            return runs[record.id].attrs.get(name) if record.id in runs else None
+
+        attrs = {"units": COSTS[name]} if name in COSTS else {}
+        out[name] = (dims, _over_grid(records, shape, value_of, np.nan), attrs)
+    out["status"] = (dims, _over_grid(records, shape, lambda record: record.status, "", object))
+    out["run_id"] = (dims, _over_grid(records, shape, lambda record: record.id, "", object))
+    return out
+
+
 def _grid_dataset(manifest: Manifest, runs: dict[str, xr.Dataset]) -> xr.Dataset:
     axes = [Axis(values) for values in manifest.axes]
     dims = tuple(axis.name for axis in axes)
     shape = tuple(len(axis) for axis in axes)
     records = list(manifest.runs.values())
-    times = np.unique(np.concatenate([ds.time.values for ds in runs.values()])) if runs else np.zeros(0)
-    on_times = {run_id: ds.reindex(time=times) for run_id, ds in runs.items()}
-    variables = {}
-    for name in dict.fromkeys(name for ds in runs.values() for name in ds.data_vars):
-        first = next(ds[name] for ds in runs.values() if name in ds)
-        values = _over_grid(records, shape, lambda r: on_times[r.id][name].values if name in on_times.get(r.id, ()) else None,
-                            np.nan, tail=(len(times),))
-        variables[name] = (dims + ("time",), values, first.attrs)
-    attrs = dict.fromkeys(name for ds in runs.values() for name in ds.attrs if name.startswith("reference_"))
-    for name in [*COSTS, *attrs]:
-        values = _over_grid(records, shape, lambda r: runs[r.id].attrs.get(name) if r.id in runs else None, np.nan)
-        variables[name] = (dims, values, {"units": COSTS[name]} if name in COSTS else {})
-    variables["status"] = (dims, _over_grid(records, shape, lambda r: r.status, "", object), {})
-    variables["run_id"] = (dims, _over_grid(records, shape, lambda r: r.id, "", object), {})
-    coords = {"time": ("time", times, {"units": "s", "long_name": "simulated time"})}
+    aligned = dict(zip(runs, xr.align(*runs.values(), join="outer")))  # the union of times and profile axes
+    shared = next(iter(aligned.values()), xr.Dataset(coords={"time": np.zeros(0)})).coords
+    coords = {name: (c.dims, c.values, c.attrs) for name, c in shared.items()}
+    coords["time"] = ("time", shared["time"].values, {"units": "s", "long_name": "simulated time"})
     for axis in axes:
         for key, values in axis.values.items():
             coords[dim_name(key)] = (axis.name, np.asarray([_label(v) for v in values]), {"sweep_key": key})
-    return xr.Dataset(variables, coords, {"title": "sphflow sweep", "sweep": manifest.sweep,
-                                          "time_sampling": "union of the runs' output times; NaN where a run did not record"})
+    variables = {**_recorded(records, shape, dims, aligned), **_per_run(records, shape, dims, runs)}
+    attrs = {"title": "sphflow sweep", "sweep": manifest.sweep,
+             "time_sampling": "union of the runs' output times; NaN where a run did not record"}
+    return xr.Dataset(variables, coords, attrs)

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Right-hand-side throughput of sphflow against the reference loop, on this machine, in this run.
+
+The work is the reference loop's: 2D, renormalised Gaussian (support 3h, h/dx = 4/3, ~44
+neighbours), continuity + symmetric pressure gradient + Monaghan-Gingold viscous term, particles
+on a jittered lattice sorted by cell. For each N and thread count it prints the neighbour-list
+build, one right-hand side, the cost per RK4 stage with the list build amortised over the four
+stages of one step (the reference's "listed" accounting; sphflow reuses its list for several
+steps, so this is an upper bound), particle-steps and pairs per second, the peak memory per
+particle (each N in its own process), and the ratio to ../shared/bench/reference_loop.py.
+
+    python benchmarks/rhs_throughput.py [--n 10000 100000 1000000] [--threads 1 2] [--repeats 5]
+"""
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "bench" / "reference_loop.py"
+
+
+def jittered_lattice(n_target, seed=0):
+    """The reference loop's particle set: a square lattice of side 1 jittered by 5% of dx."""
+    side = int(round(np.sqrt(n_target)))
+    dx = 1.0 / side
+    g = (np.arange(side) + 0.5) * dx
+    x, y = np.meshgrid(g, g, indexing="ij")
+    rng = np.random.default_rng(seed)
+    x = x.ravel() + rng.uniform(-0.05, 0.05, side * side) * dx
+    y = y.ravel() + rng.uniform(-0.05, 0.05, side * side) * dx
+    return np.column_stack([x, y]), dx
+
+
+def measure(n_target, threads, repeats):
+    """One (N, threads) point, run in this process."""
+    import numba
+
+    from sphflow.rhs import Physics, RightHandSide
+
+    numba.set_num_threads(threads)
+    x, dx = jittered_lattice(n_target)
+    n = len(x)
+    v = np.column_stack([x[:, 0] - 0.5, -(x[:, 1] - 0.5)])
+    rho, m = np.ones(n), np.full(n, dx * dx)
+    rhs = RightHandSide(n, Physics(dim=2, h=4 / 3 * dx, rho0=1.0, c0=10.0, mu=1e-3), "gaussian", "monaghan_gingold")
+    rhs(0.0, x, v, rho, m)  # compile or load the cache, then sort by cell as a run does
+    order = rhs.neighbours.cells.order
+    x, v = x[order].copy(), v[order].copy()
+    builds, evals = [], []
+    for _ in range(repeats):
+        rhs.neighbours.invalidate()
+        t0 = time.perf_counter()
+        rhs.neighbours.update(x)
+        builds.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        rhs(0.0, x, v, rho, m)
+        evals.append(time.perf_counter() - t0)
+    build, one = float(np.median(builds)), float(np.median(evals))
+    stage = one + build / 4
+    pairs = int(rhs.npairs.sum())
+    return {
+        "n_particles": n,
+        "threads": threads,
+        "pairs": pairs,
+        "list_build_s": build,
+        "rhs_s": one,
+        "stage_s": stage,
+        "particle_steps_per_s": n / (4 * stage),
+        "pairs_per_s": pairs / stage,
+        "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+    }
+
+
+def reference(n, threads, repeats):
+    if not REFERENCE.exists():
+        return None
+    out = subprocess.run([sys.executable, str(REFERENCE), "--n", str(n), "--threads", str(threads),
+                          "--repeats", str(repeats), "--json"], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def baseline_rss():
+    """Peak RSS of the same process on a tiny case: interpreter, numpy, numba, the loops."""
+    return child(2500, 1, 1)["peak_rss_bytes"]
+
+
+def child(n, threads, repeats):
+    out = subprocess.run([sys.executable, __file__, "--child", str(n), str(threads), str(repeats)],
+                         capture_output=True, text=True, check=True, env={**os.environ})
+    return json.loads(out.stdout)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--child", type=int, nargs=3, help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.child:
+        print(json.dumps(measure(*a.child)))
+        return
+    base = baseline_rss()
+    print(f"{'N':>9} {'thr':>3} {'list ms':>8} {'rhs ms':>8} {'stage ms':>9} {'Mpart-steps/s':>13} "
+          f"{'Mpairs/s':>9} {'B/particle':>10} {'ref Mpairs/s':>12} {'ratio':>6}")
+    per_step = {}
+    for n in a.n:
+        for t in a.threads:
+            r = child(n, t, a.repeats)
+            ref = reference(n, t, a.repeats)
+            ratio = r["pairs_per_s"] / ref["pairs_per_s"] if ref else float("nan")
+            mem = (r["peak_rss_bytes"] - base) / r["n_particles"]
+            per_step[(n, t)] = 1 / r["particle_steps_per_s"]
+            print(f"{r['n_particles']:>9} {t:>3} {1e3 * r['list_build_s']:>8.2f} {1e3 * r['rhs_s']:>8.2f} "
+                  f"{1e3 * r['stage_s']:>9.2f} {r['particle_steps_per_s'] / 1e6:>13.3f} {r['pairs_per_s'] / 1e6:>9.1f} "
+                  f"{mem:>10.0f} {ref['pairs_per_s'] / 1e6 if ref else float('nan'):>12.1f} {ratio:>6.2f}")
+    for t in a.threads:
+        times = [per_step[(n, t)] for n in a.n if (n, t) in per_step]
+        print(f"threads {t}: time per particle-step, max/min over N = {max(times) / min(times):.2f}")
+    if 1 in a.threads and 2 in a.threads:
+        for n in a.n:
+            print(f"N = {n}: 2 threads / 1 thread speed-up {per_step[(n, 1)] / per_step[(n, 2)]:.2f}")
+
+
+if __name__ == "__main__":
+    main()

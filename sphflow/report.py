@@ -1,0 +1,240 @@
+"""The speed/accuracy trade of a finished sweep: each run's error against the scene's reference
+beside its cost, the observed convergence order per formulation, and a Pareto plot.
+
+Errors are relative. dE_k/dt at t = 0 has an exact reference from the scene
+(``reference_dEk_dt_0``): the error is P_V(0) / reference - 1 with P_V the viscous power (what
+the viscous operator dissipates), and beside it the same for dEk_dt = sum m u.a (all terms).
+No scene gives E_k at t_end exactly (``Scene.reference`` knows no time), so E_k(end) is
+compared with the Richardson extrapolation of the finest completed runs of the same
+formulation, and the table says which runs and which order that used.
+
+A *formulation* is one point of the sweep's dimensions other than the resolution (the
+dimension that carries ``discretization.resolution``); without that dimension each run
+stands alone and has no convergence order.
+"""
+from __future__ import annotations
+
+import io
+import itertools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from rich.table import Table
+from scipy.optimize import brentq
+
+from .config import CaseError
+from .runner import combine, write_atomic
+
+RESOLUTION_KEY = "discretization.resolution"
+ASSUMED_ORDER = 2.0  # Richardson order when the three finest runs give none
+RUN_COLUMNS = ("formulation", "resolution", "status", "dEk/dt(0) error, P_V", "dEk/dt(0) error, sum m u.a",
+               "Ek(end) error", "Ek(end) reference", "wall (s)", "rhs evaluations", "particles")
+ORDER_COLUMNS = ("formulation", "order of dEk/dt(0), P_V", "order of Ek(end)", "Ek(end) reference")
+PLOTTED = {"error_viscous_power_0": "dEk/dt(0) from P_V", "error_kinetic_energy_end": "Ek(end)"}
+
+
+@dataclass
+class Formulation:
+    """The runs of one formulation, by increasing resolution."""
+
+    label: str
+    resolution: np.ndarray
+    status: np.ndarray
+    error_viscous_power_0: np.ndarray
+    error_dEk_dt_0: np.ndarray
+    error_kinetic_energy_end: np.ndarray
+    kinetic_energy_reference: str
+    wall_time_s: np.ndarray
+    rhs_evaluations: np.ndarray
+    n_particles: np.ndarray
+
+    def order(self, error: np.ndarray) -> float:
+        """Minus the least-squares slope of log |error| against log resolution."""
+        ok = np.isfinite(error) & (error != 0) & np.isfinite(self.resolution)
+        if ok.sum() < 2:
+            return math.nan
+        return -float(np.polyfit(np.log(self.resolution[ok]), np.log(np.abs(error[ok])), 1)[0])
+
+
+def observed_order(r: np.ndarray, e: np.ndarray) -> float | None:
+    """Order p of e(r) = e_inf + C r^-p through three runs, None unless they converge monotonically."""
+    if e[1] == e[2]:
+        return None
+    target = (e[0] - e[1]) / (e[1] - e[2])
+
+    def mismatch(p):
+        return (r[0] ** -p - r[1] ** -p) / (r[1] ** -p - r[2] ** -p) - target
+
+    lo, hi = 1e-3, 20.0
+    if not (np.isfinite(target) and mismatch(lo) < 0 < mismatch(hi)):
+        return None
+    return brentq(mismatch, lo, hi)
+
+
+def richardson(r: np.ndarray, e: np.ndarray) -> tuple[float, float, bool]:
+    """(e_inf, p, observed): the extrapolation of e to infinite resolution from the two finest
+    runs, with p observed on the three finest when they allow it, else ASSUMED_ORDER."""
+    p = observed_order(r[-3:], e[-3:]) if len(r) >= 3 else None
+    observed = p is not None
+    p = p if observed else ASSUMED_ORDER
+    return e[-1] + (e[-1] - e[-2]) / ((r[-1] / r[-2]) ** p - 1.0), p, observed
+
+
+def _kinetic_energy_reference(r, ek, ok) -> tuple[float, str]:
+    r, ek = r[ok], ek[ok]
+    if len(r) < 2:
+        return math.nan, "none: fewer than two completed resolutions"
+    value, p, observed = richardson(r, ek)
+    used = ", ".join(f"{x:g}" for x in r[-3 if observed else -2:])
+    return value, f"Richardson of {used}, {'observed' if observed else 'assumed'} order {p:.2f}"
+
+
+def _relative(sub: xr.Dataset, name: str, reference: str) -> np.ndarray:
+    if name not in sub or reference not in sub:
+        return np.full(sub.status.shape, np.nan)
+    return (sub[name].sel(time=0.0) / sub[reference]).values - 1.0
+
+
+def _resolution(ds: xr.Dataset) -> str | None:
+    return next((name for name, c in ds.coords.items() if c.attrs.get("sweep_key") == RESOLUTION_KEY), None)
+
+
+def summarise(ds: xr.Dataset) -> list[Formulation]:
+    """The formulations of a combined sweep dataset, each with its runs' errors and costs."""
+    res = _resolution(ds)
+    along = ds[res].dims[0] if res else None
+    others = [d for d in ds.status.dims if d != along]
+    formulations = []
+    for index in itertools.product(*(range(ds.sizes[d]) for d in others)):
+        sub = ds.isel(dict(zip(others, index)))
+        sub = sub.sortby(res) if along else sub.expand_dims("run")
+        label = ", ".join(f"{d} = {sub[d].item()}" for d in others) or "all runs"
+        formulations.append(_formulation(label, sub, res))
+    return formulations
+
+
+def _formulation(label: str, sub: xr.Dataset, res: str | None) -> Formulation:
+    r = sub[res].values.astype(float) if res else np.full(sub.status.shape, np.nan)
+    status = sub.status.values.astype(str)
+    ek = sub.kinetic_energy.isel(time=-1).values
+    reference, how = _kinetic_energy_reference(r, ek, np.isfinite(ek) & np.isfinite(r) & (status == "completed"))
+    return Formulation(
+        label=label, resolution=r, status=status,
+        error_viscous_power_0=_relative(sub, "viscous_power", "reference_dEk_dt_0"),
+        error_dEk_dt_0=_relative(sub, "dEk_dt", "reference_dEk_dt_0"),
+        error_kinetic_energy_end=ek / reference - 1.0, kinetic_energy_reference=how,
+        wall_time_s=sub.wall_time_s.values, rhs_evaluations=sub.rhs_evaluations.values,
+        n_particles=sub.n_particles.values,
+    )
+
+
+def _fmt(x: float, spec: str) -> str:
+    return "—" if not np.isfinite(x) else format(x, spec)
+
+
+def _run_rows(formulations: list[Formulation]) -> list[list[str]]:
+    rows = []
+    for f in formulations:
+        for i in range(len(f.status)):
+            rows.append([f.label, _fmt(f.resolution[i], "g"), str(f.status[i]),
+                         _fmt(f.error_viscous_power_0[i], "+.3e"), _fmt(f.error_dEk_dt_0[i], "+.3e"),
+                         _fmt(f.error_kinetic_energy_end[i], "+.3e"), f.kinetic_energy_reference,
+                         _fmt(f.wall_time_s[i], ".2f"), _fmt(f.rhs_evaluations[i], ".0f"),
+                         _fmt(f.n_particles[i], ".0f")])
+    return rows
+
+
+def _order_rows(formulations: list[Formulation]) -> list[list[str]]:
+    return [[f.label, _fmt(f.order(f.error_viscous_power_0), ".2f"), _fmt(f.order(f.error_kinetic_energy_end), ".2f"),
+             f.kinetic_energy_reference] for f in formulations]
+
+
+def _load(out: Path) -> tuple[list[Formulation], str]:
+    path = out / "sweep.nc"
+    if not path.exists():
+        combine(out)
+    with xr.open_dataset(path) as ds:
+        ds = ds.load()
+    if ds.sizes["time"] == 0:
+        raise CaseError(f"{out}: no run of this sweep has a dataset yet")
+    return summarise(ds), ds.attrs.get("sweep", str(out))
+
+
+def report_tables(out_dir: str | Path) -> list[Table]:
+    """The report's run table and convergence table, for a terminal."""
+    formulations, sweep = _load(Path(out_dir))
+    runs = Table(*RUN_COLUMNS, title=f"{sweep}: error against the reference beside cost")
+    orders = Table(*ORDER_COLUMNS, title="observed convergence order: minus the log-log slope of |error| vs resolution")
+    for row in _run_rows(formulations):
+        runs.add_row(*row)
+    for row in _order_rows(formulations):
+        orders.add_row(*row)
+    return [runs, orders]
+
+
+def _markdown_table(columns, rows) -> str:
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
+
+
+def _markdown(formulations: list[Formulation], sweep: str) -> str:
+    return "\n\n".join([
+        f"# Speed and accuracy of `{sweep}`",
+        "Errors are relative. dEk/dt(0): P_V(0) / reference_dEk_dt_0 - 1 (P_V the viscous power) and "
+        "dEk_dt(0) / reference_dEk_dt_0 - 1, against the scene's exact value. Ek(end): against the Richardson "
+        "extrapolation of the finest completed runs of the same formulation, as the reference column says; "
+        "no scene gives an exact Ek at t_end. Wall time is the run's own, without process start-up.",
+        "## Runs", _markdown_table(RUN_COLUMNS, _run_rows(formulations)),
+        "## Observed convergence order", "Minus the least-squares slope of log |error| against log resolution.",
+        _markdown_table(ORDER_COLUMNS, _order_rows(formulations)),
+        "## Error against wall time", "![error against wall time, with the Pareto front](pareto.png)",
+    ]) + "\n"
+
+
+def pareto_front(cost: np.ndarray, error: np.ndarray) -> np.ndarray:
+    """Indices of the runs no other run beats on both cost and error, by increasing cost."""
+    front, best = [], math.inf
+    for i in np.argsort(cost, kind="stable"):
+        if error[i] < best:
+            front.append(i)
+            best = error[i]
+    return np.array(front, dtype=int)
+
+
+def _plot(formulations: list[Formulation], path: Path) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # Agg without pyplot state
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11, 4.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    for ax, (attr, title) in zip(fig.subplots(1, 2, sharex=True), PLOTTED.items()):
+        costs, errors = [], []
+        for f in formulations:
+            error = np.abs(getattr(f, attr))
+            ok = np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
+            ax.loglog(f.wall_time_s[ok], error[ok], "o", label=f.label)
+            for x, y, r in zip(f.wall_time_s[ok], error[ok], f.resolution[ok]):
+                ax.annotate(_fmt(r, "g"), (x, y), textcoords="offset points", xytext=(4, 4), fontsize="x-small")
+            costs.extend(f.wall_time_s[ok])
+            errors.extend(error[ok])
+        front = pareto_front(np.array(costs), np.array(errors))
+        if len(front):
+            ax.step(np.array(costs)[front], np.array(errors)[front], "k--", where="post", lw=1, label="Pareto front")
+        ax.set(xlabel="wall time (s)", ylabel=f"|relative error of {title}|", title=title)
+        ax.legend(fontsize="small")
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=120)
+    write_atomic(path, png.getvalue())
+
+
+def make_report(out_dir: str | Path) -> list[Path]:
+    """Write DIR/report.md and DIR/pareto.png for a finished sweep; returns their paths."""
+    out = Path(out_dir)
+    formulations, sweep = _load(out)
+    paths = [out / "report.md", out / "pareto.png"]
+    write_atomic(paths[0], _markdown(formulations, sweep))
+    _plot(formulations, paths[1])
+    return paths

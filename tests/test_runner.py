@@ -1,0 +1,144 @@
+"""The job runner: the pool and Dask agree, a killed sweep resumes, bad sweeps are refused
+before anything runs, and every run's outcome reaches the manifest."""
+import io
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import typer
+import xarray as xr
+from rich.console import Console
+from typer.testing import CliRunner
+
+from sphflow.cli_runner import status, sweep
+from sphflow.report import pareto_front, richardson
+from sphflow.runner import Manifest, load_sweep, run_sweep, status_table
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "cases/sweeps/stretch_tiny.yaml"
+BASE = ROOT / "cases/stretch.yaml"
+
+app = typer.Typer()
+app.command()(sweep)
+app.command()(status)
+
+
+def sweep_file(tmp_path, body: str) -> Path:
+    path = tmp_path / "sweep.yaml"
+    path.write_text(f"base: {BASE}\n{body}")
+    return path
+
+
+def statuses(manifest_path: Path) -> list[str]:
+    try:
+        return [r["status"] for r in json.loads(manifest_path.read_text())["runs"]]
+    except FileNotFoundError:
+        return []
+
+
+def test_local_pool_and_dask_give_the_same_combined_dataset(tmp_path):
+    tiny = load_sweep(TINY)
+    run_sweep(tiny, tmp_path / "pool", workers=2)
+    run_sweep(tiny, tmp_path / "dask", dask_local=2)
+    with xr.open_dataset(tmp_path / "pool/sweep.nc") as pool, xr.open_dataset(tmp_path / "dask/sweep.nc") as dask:
+        assert dict(pool.sizes) == {"viscous": 2, "resolution": 2, "time": 5, "axis_s": 11}
+        assert pool.axis_div_V_y.dims == ("viscous", "resolution", "time", "axis_s")
+        assert pool.every.dims == ("resolution",) and pool.resolution.attrs["sweep_key"] == "discretization.resolution"
+        assert (pool.status == "completed").all() and (pool.n_particles.sel(resolution=8) == 64).all()
+        # resolution 6 records every 0.01 s: NaN at the union's 0.005 s, values at 0.01 s
+        assert np.isnan(pool.kinetic_energy.sel(resolution=6, time=0.005)).all()
+        assert np.isfinite(pool.kinetic_energy.sel(time=0.01)).all()
+        xr.testing.assert_identical(pool.drop_vars("wall_time_s"), dask.drop_vars("wall_time_s"))
+
+
+def test_a_killed_sweep_resumes_without_redoing_completed_runs(tmp_path):
+    out = tmp_path / "sweep"
+    script = ("import sys; from sphflow.runner import load_sweep, run_sweep; "
+              "run_sweep(load_sweep(sys.argv[1]), sys.argv[2], workers=1)")
+    proc = subprocess.Popen([sys.executable, "-c", script, str(TINY), str(out)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        now = statuses(out / "manifest.json")
+        if "completed" in now and "running" in now:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = [r.id for r in Manifest.load(out).runs.values() if r.status == "completed"]
+    assert 1 <= len(done) < 4
+    before = {rid: (out / "runs" / f"{rid}.nc").stat() for rid in done}
+
+    manifest = run_sweep(load_sweep(TINY), out, workers=1)
+    assert [r.status for r in manifest.runs.values()] == ["completed"] * 4
+    for rid, stat in before.items():
+        now = (out / "runs" / f"{rid}.nc").stat()
+        assert (now.st_ino, now.st_mtime_ns) == (stat.st_ino, stat.st_mtime_ns), rid
+    assert not [p for p in out.rglob("*") if p.suffix in (".part", ".tmp")]
+    assert statuses(out / "manifest.json") == ["completed"] * 4
+
+
+@pytest.mark.parametrize("body,words", [
+    ("grid:\n  fluid.nuu: [0.1, 0.2]\n", ["fluid.nuu = 0.1", "unknown key", "did you mean 'nu'"]),
+    ("grid:\n  physics.viscous: []\n", ["physics.viscous", "empty"]),
+    ("grid:\n  fluid.nu: [0.05, -1]\n", ["fluid.nu = -1", "greater than or equal to 0"]),
+    ("zip:\n  - discretization.resolution: [6, 8]\n    output.every: [0.01]\n",
+     ["zip group 1", "unequal", "output.every"]),
+    ("grdi:\n  fluid.nu: [0.1]\n", ["grdi", "did you mean 'grid'"]),
+    ("grid:\n  fluid.nu: [0.05, 5.0e-2]\n", ["fluid.nu = 0.05", "resolve to the same case"]),
+])
+def test_bad_sweep_files_are_refused_before_any_run(tmp_path, body, words):
+    path, out = sweep_file(tmp_path, body), tmp_path / "out"
+    res = CliRunner().invoke(app, ["sweep", str(path), "--out", str(out)])
+    assert res.exit_code == 2, res.output
+    message = " ".join(res.output.split())
+    assert message.count("error:") == 1 and "Traceback" not in message and str(path) in message
+    for word in words:
+        assert word in message, message
+    assert not out.exists()
+
+
+def test_run_ids_are_the_resolved_case(tmp_path):
+    """Keys in another order, or a base value or plugin default written out, give the same ids."""
+    a = load_sweep(sweep_file(tmp_path, "grid:\n  physics.viscous: [monaghan_gingold, morris]\n  fluid.nu: [0.05, 0.1]\n"))
+    b = load_sweep(sweep_file(tmp_path, "set: {time.cfl: 0.5}\ngrid:\n  fluid.nu: [0.05, 0.1]\n"
+                                        "  physics.viscous: [monaghan_gingold, {name: morris, eps: 0.01}]\n"))
+    assert len(a.runs) == 4 and {r.id for r in a.runs} == {r.id for r in b.runs}
+    assert all(r.case.name == r.id for r in a.runs)
+
+
+def test_manifest_and_status_table_record_each_outcome(tmp_path):
+    """c0 = 0.5 with cfl = 2 diverges in its first step; t_end = 1e4 (the patch free to spread)
+    runs into the timeout."""
+    path = sweep_file(tmp_path, "set: {discretization.resolution: 6}\nzip:\n"
+                                "  - fluid.c0: [10.0, 0.5, 10.0]\n    time.cfl: [0.5, 2.0, 0.5]\n"
+                                "    time.t_end: [0.02, 0.02, 10000.0]\n    output.every: [0.01, 0.01, 100.0]\n"
+                                "    health.max_extent_growth: [20.0, 20.0, 1.0e9]\n")
+    out = tmp_path / "out"
+    manifest = run_sweep(load_sweep(path), out, workers=2, timeout=10)
+    found = {(r.values["fluid.c0"], r.values["time.t_end"]): r for r in Manifest.load(out).runs.values()}
+    assert found[10.0, 0.02].status == "completed"
+    assert found[0.5, 0.02].status == "diverged" and "density" in found[0.5, 0.02].message
+    assert found[10.0, 10000.0].status == "failed" and "timed out" in found[10.0, 10000.0].message
+    assert [r.status for r in manifest.runs.values()] == ["completed", "diverged", "failed"]
+    console = Console(file=io.StringIO(), width=300)
+    console.print(status_table(out))
+    table = console.file.getvalue()
+    for word in ("3 runs: 1 completed, 1 failed, 1 diverged", "density band", "timed out", "logs/"):
+        assert word in table, table
+    with xr.open_dataset(out / "sweep.nc") as ds:
+        assert list(ds.status.values) == ["completed", "diverged", "failed"]
+        assert list(ds.cfl.values) == [0.5, 2.0, 0.5] and ds.c0.dims == ("c0",)
+
+
+def test_richardson_and_pareto_front():
+    r = np.array([20.0, 40.0, 80.0])
+    e_inf, p, observed = richardson(r, 1.0 + 3.0 * r**-1.5)
+    assert observed and p == pytest.approx(1.5) and e_inf == pytest.approx(1.0)
+    assert richardson(r[1:], 1.0 + 3.0 * r[1:] ** -2.0) == pytest.approx((1.0, 2.0, False))
+    assert list(pareto_front(np.array([3.0, 1.0, 2.0, 4.0]), np.array([0.1, 0.5, 0.6, 0.05]))) == [1, 0, 3]
