@@ -1,0 +1,25 @@
+# Stretching cube, the 3D stretching square: u = A0 (x, -y/2, -z/2), free surface all round.
+# Re = L A0 / nu = 20; c0 = 10 A0 L; the renormalised Gaussian with h/dx = 4/3 (MG uses K = 10).
+name: stretch_cube
+scene:
+  name: cube_patch
+  L: 1.0
+  A0: 1.0
+fluid:
+  rho0: 1.0
+  nu: 0.05
+  c0: 10.0
+discretization:
+  resolution: 20
+  kernel: gaussian
+  h_over_dx: 1.3333333333333333
+physics:
+  viscous: monaghan_gingold
+  density_diffusion:
+    kind: none
+time:
+  t_end: 0.5
+  integrator: rk4
+  cfl: 0.5
+output:
+  every: 0.01
