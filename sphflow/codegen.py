@@ -85,7 +85,7 @@ def _source_stamp(target: str) -> str:
 
 def source_for(spec: LoopSpec) -> str:
     imports = [f"from {spec.kernel_target.split(':')[0]} import {spec.kernel_target.split(':')[1]} as _kernel"]
-    imports += ["kernel_dw = _kernel.dw", "kernel_d2w = _kernel.d2w"]
+    imports += ["kernel_dwq = _kernel.dwq", "kernel_d2w = _kernel.d2w"]
     if spec.viscous_target:
         mod, attr = spec.viscous_target.split(":")
         imports += [f"from {mod} import {attr} as _viscous", "viscous_pair = _viscous.pair"]

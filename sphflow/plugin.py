@@ -52,6 +52,9 @@ class Kernel:
     ``w(q, dim)``, ``dw(q, dim)`` and ``d2w(q, dim)`` are numba functions of q = r/h that
     include the dimensional normalisation, so W(r, h) = w(r/h, dim) / h**dim and
     dW/dr = dw(r/h, dim) / h**(dim+1). They must return 0 for q >= support.
+    ``dwq(q2, dim)`` is dw/dq divided by q, as a function of q^2: the pair loop's gradient
+    factor, grad_i W_ij = dwq(r^2/h^2) / h**(dim+2) * r_ij, with no square root or division
+    where the kernel allows (the Gaussian).
     """
 
     name: str
@@ -59,6 +62,7 @@ class Kernel:
     w: Callable[[float, int], float]
     dw: Callable[[float, int], float]
     d2w: Callable[[float, int], float]
+    dwq: Callable[[float, int], float]
     default_h_over_dx: float
     dims: tuple[int, ...] = (1, 2, 3)
     positive: bool = True  # w >= 0 on the whole support
@@ -89,16 +93,17 @@ class OperatorContext:
 class ViscousOperator:
     """A pairwise viscous term.
 
-    By isotropy and Galilean invariance every pair force built from r_ij and u_ij lies in
-    their span, so a plugin returns two scalars: the viscous acceleration of i due to j is
-    ``alpha * r_ij + beta * u_ij`` (r_ij = r_i - r_j, u_ij = u_i - u_j). ``pair`` is a numba
-    function::
+    By isotropy and Galilean invariance every pair term built from r_ij and u_ij lies in
+    their span, so a plugin returns two scalars: j's contribution to the stress divergence
+    <div V>_i is ``alpha * r_ij + beta * u_ij`` (r_ij = r_i - r_j, u_ij = u_i - u_j), and the
+    loop divides the sum by rho_i once. ``pair`` is a numba function::
 
-        pair(r2, rdotu, u2, dwdr, d2wdr2, h, rho_i, rho_j, m_j, prm) -> (alpha, beta)
+        pair(r2, rdotu, u2, fr, d2wdr2, h, rho_i, rho_j, vol_j, prm) -> (alpha, beta)
 
-    with dwdr = dW/dr (< 0), d2wdr2 its derivative (0 unless ``uses_d2w``) and ``prm`` the
-    float64 array from ``parameters``. An operator with beta = 0 and alpha symmetric in i, j
-    conserves angular momentum; one symmetric in i, j conserves linear momentum.
+    with fr = (dW/dr)/r (< 0, so grad_i W_ij = fr r_ij), d2wdr2 = d^2W/dr^2 (0 unless
+    ``uses_d2w``), vol_j = m_j/rho_j and ``prm`` the float64 array from ``parameters``. An
+    operator with beta = 0 and alpha * vol_i symmetric in i, j conserves angular momentum; one
+    with alpha, beta times vol_i symmetric conserves linear momentum.
 
     ``interior_limit = (a, b)`` declares the continuous limit with full kernel support:
     <div V> -> a mu lap(u) + b mu grad(div u). Tests and the conformance kit check it.
@@ -161,7 +166,9 @@ class Scene(Protocol):
     used by ``sphflow validate``; ``build`` makes the particles. ``reference`` returns a mapping
     of named exact values (e.g. ``{"dEk_dt_0": ...}``) or ``{}``. A scene whose initial state
     balances a body force may define ``required_forces(opts) -> {force name: options dict}``;
-    the case must then name those forces with those options.
+    the case must then name those forces with those options. A scene with an exact solution
+    over time may define ``reference_at(opts, ctx, t) -> {name: value}`` (e.g. kinetic_energy,
+    dEk_dt): diagnostics that compare with it ask the frame, which asks the scene.
     """
 
     name: str
@@ -225,6 +232,7 @@ class Frame:
     acc_viscous: np.ndarray
     drho: np.ndarray
     reference: dict[str, float] = field(default_factory=dict)
+    reference_at: Callable[[float], dict[str, float]] | None = None  # the scene's, if it has one
     _gradient: Callable[[], np.ndarray] | None = None
     _grad_cache: np.ndarray | None = None
 
@@ -236,6 +244,13 @@ class Frame:
     @property
     def volume(self) -> np.ndarray:
         return self.m / self.rho
+
+    def kinetic_energy(self) -> float:
+        return 0.5 * float(np.sum(self.m[:, None] * self.v * self.v))
+
+    def power(self, acc: np.ndarray) -> float:
+        """sum_i m_i u_i . acc_i: the rate at which an acceleration field changes E_k."""
+        return float(np.sum(self.m[:, None] * self.v * acc))
 
 
 @dataclass(frozen=True)
@@ -255,7 +270,8 @@ class Diagnostic(Protocol):
     """Named scalars or profiles computed from a Frame at output times (outside the hot path).
 
     ``opts`` is the diagnostic's own options model, validated from the case's
-    ``output.diagnostics`` entry.
+    ``output.diagnostics`` entry. A diagnostic with ``needs_reference = True`` runs only with
+    scenes that define ``reference_at``.
     """
 
     name: str

@@ -47,6 +47,7 @@ class RightHandSide:
         self.forces = list(forces)
         self.neighbours = NeighbourList(n, phys.dim, self.kernel.support * phys.h, self.loop)
         self.p = np.zeros(n)
+        self.vol = np.zeros(n)
         self.drho = np.zeros(n)
         self.acc = np.zeros((n, phys.dim))
         self.acc_viscous = np.zeros((n, phys.dim))
@@ -59,7 +60,7 @@ class RightHandSide:
         """(dv/dt, drho/dt) at a state; the arrays are overwritten by the next call."""
         ph, nb = self.phys, self.neighbours
         nb.update(x)
-        self.loop.rhs(x, v, rho, m, self.p, ph.c0**2, ph.rho0, ph.h, self.vprm, ph.diffusion,
+        self.loop.rhs(x, v, rho, m, self.vol, self.p, ph.c0**2, ph.rho0, ph.h, self.vprm, ph.diffusion,
                       nb.offsets, nb.nbr, self.drho, self.acc, self.acc_viscous, self.npairs)
         if self.forces:
             self.g[:] = 0.0

@@ -64,3 +64,11 @@ def test_gaussian_constants_match_physics_md():
     e9 = math.exp(-9.0)
     for dim, c in ((1, 0.564437851), (2, 0.318703197), (3, 0.180117822)):
         assert k.w(0.0, dim) == pytest.approx(c * (1 - e9), rel=1e-8)
+
+
+@pytest.mark.parametrize("name,dim", CASES)
+def test_gradient_factor_is_dw_over_q(name, dim):
+    """dwq(q^2) = (dw/dq)/q: the pair loop's form of the gradient, free of the square root."""
+    k = registry.get("kernel", name)
+    for q in np.linspace(1e-3, k.support * 1.2, 301):
+        assert k.dwq(q * q, dim) == pytest.approx(k.dw(q, dim) / q, rel=1e-12, abs=1e-300)

@@ -37,12 +37,24 @@ def d2w(q, dim):
     return 1.5 * SIGMA[dim] * (2.0 - q)
 
 
+@njit(cache=True)
+def dwq(q2, dim):
+    if q2 >= 4.0:
+        return 0.0
+    q = math.sqrt(q2)
+    if q < 1.0:
+        return SIGMA[dim] * (-3.0 + 2.25 * q)
+    b = 2.0 - q
+    return -0.75 * SIGMA[dim] * b * b / q
+
+
 KERNEL = Kernel(
     name="cubic_spline",
     support=2.0,
     w=w,
     dw=dw,
     d2w=d2w,
+    dwq=dwq,
     default_h_over_dx=1.3,
     reference="Monaghan, Annu. Rev. Astron. Astrophys. 30 (1992) 543; PHYSICS.md 3.3",
 )

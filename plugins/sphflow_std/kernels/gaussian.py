@@ -40,12 +40,20 @@ def d2w(q, dim):
     return SIGMA[dim] * (4.0 * q * q - 2.0) * math.exp(-q * q)
 
 
+@njit(cache=True)
+def dwq(q2, dim):
+    if q2 >= 9.0:
+        return 0.0
+    return -2.0 * SIGMA[dim] * math.exp(-q2)
+
+
 KERNEL = Kernel(
     name="gaussian",
     support=3.0,
     w=w,
     dw=dw,
     d2w=d2w,
+    dwq=dwq,
     default_h_over_dx=4.0 / 3.0,
     reference="Colagrossi et al., Phys. Rev. E 84, 026705 (2011); PHYSICS.md 3.1",
 )

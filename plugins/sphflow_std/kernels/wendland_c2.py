@@ -42,12 +42,23 @@ def d2w(q, dim):
     return -5.0 * SIGMA[dim] * a * a * (1.0 - 2.0 * q)
 
 
+@njit(cache=True)
+def dwq(q2, dim):
+    if q2 >= 4.0:
+        return 0.0
+    a = 1.0 - 0.5 * math.sqrt(q2)
+    if dim == 1:
+        return -3.0 * SIGMA[1] * a * a
+    return -5.0 * SIGMA[dim] * a * a * a
+
+
 KERNEL = Kernel(
     name="wendland_c2",
     support=2.0,
     w=w,
     dw=dw,
     d2w=d2w,
+    dwq=dwq,
     default_h_over_dx=2.0,
     reference="Wendland, Adv. Comput. Math. 4 (1995) 389; PHYSICS.md 3.2",
 )

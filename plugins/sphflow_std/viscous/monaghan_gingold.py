@@ -15,13 +15,9 @@ class MGOptions(Options):
 
 
 @njit(cache=True)
-def pair(r2, rdotu, u2, dwdr, d2wdr2, h, rho_i, rho_j, m_j, prm):
-    # prm = (K mu, eps h^2); grad_i W = dwdr r_ij / r, so alpha carries 1/r
-    r = np.sqrt(r2)
-    if r == 0.0:
-        return 0.0, 0.0
-    alpha = prm[0] * m_j / (rho_i * rho_j) * rdotu / (r2 + prm[1]) * dwdr / r
-    return alpha, 0.0
+def pair(r2, rdotu, u2, fr, d2wdr2, h, rho_i, rho_j, vol_j, prm):
+    # prm = (K mu, eps h^2): K mu pi_ij grad_i W_ij V_j, with grad_i W_ij = fr r_ij
+    return prm[0] * vol_j * rdotu / (r2 + prm[1]) * fr, 0.0
 
 
 def parameters(ctx, opts):

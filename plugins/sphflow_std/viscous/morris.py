@@ -1,6 +1,6 @@
 """Morris, Fox & Zhu (1997) viscous term: the SPH Laplacian of Espanol & Revenga.
 
-a_i = sum_j m_j 2 mu / (rho_i rho_j) (r_ij . grad_i W_ij) / (r^2 + eps h^2) u_ij.
+<div V>_i = 2 mu sum_j V_j (r_ij . grad_i W_ij) / (r^2 + eps h^2) u_ij (constant mu).
 The pair force is along u_ij: linear momentum is conserved, angular momentum is not; its
 interior limit is mu lap(u) (PHYSICS.md 1.2).
 """
@@ -15,10 +15,9 @@ class MorrisOptions(Options):
 
 
 @njit(cache=True)
-def pair(r2, rdotu, u2, dwdr, d2wdr2, h, rho_i, rho_j, m_j, prm):
-    # prm = (2 mu, eps h^2); r_ij . grad_i W = dwdr r
-    beta = prm[0] * m_j / (rho_i * rho_j) * dwdr * np.sqrt(r2) / (r2 + prm[1])
-    return 0.0, beta
+def pair(r2, rdotu, u2, fr, d2wdr2, h, rho_i, rho_j, vol_j, prm):
+    # prm = (2 mu, eps h^2); r_ij . grad_i W_ij = fr r^2
+    return 0.0, prm[0] * vol_j * fr * r2 / (r2 + prm[1])
 
 
 def parameters(ctx, opts):
