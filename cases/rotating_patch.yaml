@@ -10,7 +10,7 @@ scene:
   l2: 0.1
   omega0: 1.0
   beta: 0.39269908169872414   # pi / 8 [1/s]
-  layout: rings
+  layout: lattice             # MG's initial P_V: -1.2% on the lattice, -5.2% on rings (R/dx = 50)
 fluid:
   rho0: 1.0
   nu: 0.001
@@ -29,3 +29,4 @@ time:
   cfl: 0.5
 output:
   every: 0.5
+  diagnostics: [energy, dissipation, momentum, reference]

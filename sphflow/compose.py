@@ -110,6 +110,11 @@ def compose(case: Case) -> Model:
         )
     _check_required_forces(scene, case)
     dx = scene.spacing(case.scene.opts, case.discretization.resolution)
+    diagnostics = [registry.get("diagnostic", d.name) for d in case.output.diagnostics]
+    for d in diagnostics:
+        if getattr(d, "needs_reference", False) and not hasattr(scene, "reference_at"):
+            raise CaseError(f"output.diagnostics: '{d.name}' compares with an exact solution over time, "
+                            f"which scene '{case.scene.name}' does not provide")
     viscous = None
     if case.physics.viscous is not None and case.fluid.nu > 0:
         viscous = registry.get("viscous", case.physics.viscous.name)
@@ -120,7 +125,7 @@ def compose(case: Case) -> Model:
         viscous=viscous,
         forces=[registry.get("force", f.name) for f in case.physics.forces],
         integrator=registry.get("integrator", case.time.integrator.name),
-        diagnostics=[registry.get("diagnostic", d.name) for d in case.output.diagnostics],
+        diagnostics=diagnostics,
         dim=dim,
         dx=dx,
         h=h_over_dx * dx,

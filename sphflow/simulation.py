@@ -41,6 +41,8 @@ class Simulation:
         self.rhs_fn = right_hand_side(model, n)
         self.integrator = model.integrator(n, dim)
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
+        exact = getattr(model.scene, "reference_at", None)
+        self.reference_at = (lambda t: exact(case.scene.opts, model.scene_context, t)) if exact else None
 
     def rhs(self, t: float, x: np.ndarray, v: np.ndarray, rho: np.ndarray):
         return self.rhs_fn(t, x, v, rho, self.particles.m)
@@ -57,7 +59,8 @@ class Simulation:
         return Frame(
             t=t, dim=P.dim, h=m.h, mu=m.mu, rho0=f.rho0, c0=f.c0,
             x=P.x, v=P.v, rho=P.rho, m=P.m, p=r.p, acc=r.acc, acc_viscous=r.acc_viscous,
-            drho=r.drho, reference=self.reference, _gradient=self.velocity_gradient,
+            drho=r.drho, reference=self.reference, reference_at=self.reference_at,
+            _gradient=self.velocity_gradient,
         )
 
     def dt_limits(self) -> dict[str, float]:

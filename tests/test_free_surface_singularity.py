@@ -28,13 +28,13 @@ def square():
 
 @pytest.fixture(scope="module")
 def patch():
-    """The case's ring layout: mirror-symmetric about the x-axis."""
-    return discrete_profiles(PATCH, [25, 50, 100])
+    """The ring layout: mirror-symmetric about the x-axis."""
+    return discrete_profiles(PATCH, [25, 50, 100], overrides={"scene.layout": "rings"})
 
 
 @pytest.fixture(scope="module")
 def patch_lattice():
-    """The lattice layout: the axis line y = -dx/2 is no symmetry line."""
+    """The case's lattice layout: the axis line y = -dx/2 is no symmetry line."""
     return discrete_profiles(PATCH, [25, 50, 100], overrides={"scene.layout": "lattice"})
 
 

@@ -2,8 +2,6 @@
 
 P_V = sum_i m_i u_i . a_visc_i is the paper's "dEk/dt evaluated using <div V>" (PHYSICS.md 2).
 """
-import numpy as np
-
 from sphflow.plugin import Options, Variable, energy_units, power_units
 
 
@@ -19,11 +17,10 @@ class Energy:
         }
 
     def compute(self, frame, opts):
-        mv = frame.m[:, None] * frame.v
         return {
-            "kinetic_energy": 0.5 * float(np.sum(mv * frame.v)),
-            "dEk_dt": float(np.sum(mv * frame.acc)),
-            "viscous_power": float(np.sum(mv * frame.acc_viscous)),
+            "kinetic_energy": frame.kinetic_energy(),
+            "dEk_dt": frame.power(frame.acc),
+            "viscous_power": frame.power(frame.acc_viscous),
         }
 
 

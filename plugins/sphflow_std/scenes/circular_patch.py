@@ -110,6 +110,16 @@ class CircularPatch:
         """The exact solution, for diagnostics that compare time series."""
         return RotatingPatchReference(opts.R, opts.l2, opts.omega0, ctx.nu, ctx.rho0)
 
+    def reference_at(self, opts, ctx, t):
+        """The exact 1D solution at time t (incompressible, rho = rho0)."""
+        ref = self.reference_series(opts, ctx)
+        return {
+            "kinetic_energy": float(ref.kinetic_energy(t)),
+            "dEk_dt": float(ref.dEk_dt(t)),
+            "morris_rate": float(ref.morris_rate(t)),
+            "angular_momentum": float(ref.angular_momentum(t)),
+        }
+
     def reference(self, opts, ctx):
         ref = self.reference_series(opts, ctx)
         return {

@@ -1,0 +1,35 @@
+"""The run against the scene's exact solution over time (the rotating patch has one).
+
+Records the exact E_k, dE_k/dt = -int 2 mu D:D and the Morris-limit rate -mu int |grad u|^2 of
+the continuum at each output time, and the relative errors of the SPH E_k and viscous power.
+"""
+from sphflow.plugin import Options, Variable, energy_units, power_units
+
+
+class Reference:
+    name = "reference"
+    options = Options
+    needs_reference = True
+
+    def variables(self, dim, opts):
+        return {
+            "kinetic_energy_exact": Variable(energy_units(dim), "exact kinetic energy of the scene's solution"),
+            "dEk_dt_exact": Variable(power_units(dim), "exact dE_k/dt = -int 2 mu D:D of the scene's solution"),
+            "morris_rate_exact": Variable(power_units(dim), "-mu int |grad u|^2 on the exact field"),
+            "kinetic_energy_error": Variable("1", "E_k / E_k exact - 1"),
+            "viscous_power_error": Variable("1", "P_V / (dE_k/dt exact) - 1"),
+        }
+
+    def compute(self, frame, opts):
+        exact = frame.reference_at(frame.t)
+        ek, pv = frame.kinetic_energy(), frame.power(frame.acc_viscous)
+        return {
+            "kinetic_energy_exact": exact["kinetic_energy"],
+            "dEk_dt_exact": exact["dEk_dt"],
+            "morris_rate_exact": exact["morris_rate"],
+            "kinetic_energy_error": ek / exact["kinetic_energy"] - 1.0,
+            "viscous_power_error": pv / exact["dEk_dt"] - 1.0,
+        }
+
+
+DIAGNOSTIC = Reference()
