@@ -35,17 +35,18 @@ def run(
     case_file: Path = typer.Argument(..., help="case YAML file"),
     sets: Optional[List[str]] = SetOption,
     out_dir: Path = typer.Option(Path("results"), "--out", help="folder for <case name>.nc"),
+    resume: bool = typer.Option(False, "--resume", help="continue an interrupted run from its last checkpoint"),
 ):
-    """Run a case and write its dataset to OUT/<case name>.nc."""
+    """Run a case and write its dataset to OUT/<case name>.nc (and a checkpoint at every frame)."""
     from .runs import run_case, stop_on_signals  # numba and the loop load only for a real run
 
     case, model = _load(case_file, sets)
-    with stop_on_signals() as stop:
+    with stop_on_signals() as stop, bad_input():
         if err.is_terminal:
             with _progress(case.time.t_end) as on_step:
-                result = run_case(case, out_dir, on_step, stop)
+                result = run_case(case, out_dir, on_step, stop, resume)
         else:
-            result = run_case(case, out_dir, should_stop=stop)
+            result = run_case(case, out_dir, should_stop=stop, resume=resume)
     style = "green" if result.status == "completed" else "red"
     err.print(f"[{style}]{result.status}[/]: {result.message}; {result.n_particles} particles, "
               f"{result.wall_time_s:.1f} s wall, {result.rhs_evaluations} right-hand sides")

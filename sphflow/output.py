@@ -23,10 +23,20 @@ SNAPSHOT_FIELDS = {
 
 
 class Recorder:
-    def __init__(self, path: Path, variables: dict[str, Variable], attrs: dict, snapshot_shape: tuple[int, int] | None):
+    def __init__(self, path: Path, variables: dict[str, Variable], attrs: dict, snapshot_shape: tuple[int, int] | None,
+                 resume: bool = False):
+        """``resume``: reopen the dataset an interrupted run left (``.part``, or the finished
+        file, which goes back to ``.part``) and write on from the frame its checkpoint names."""
         self.path = Path(path)
         self.part = self.path.with_name(self.path.name + ".part")
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.snapshots = snapshot_shape is not None
+        if resume:
+            if not self.part.exists():
+                os.replace(self.path, self.part)
+            self.ds = netCDF4.Dataset(self.part, "a")
+            self._set_attrs({"status": "running"})
+            return
         self.ds = netCDF4.Dataset(self.part, "w", format="NETCDF4")
         self.ds.createDimension("time", None)
         t = self.ds.createVariable("time", "f8", ("time",))
@@ -36,7 +46,6 @@ class Recorder:
                 self._axis(axis, values)
             nc = self.ds.createVariable(name, "f8", ("time", *var.coords), fill_value=np.nan)
             nc.units, nc.long_name = var.units, var.long_name
-        self.snapshots = snapshot_shape is not None
         if self.snapshots:
             n, dim = snapshot_shape
             self.ds.createDimension("particle", n)
@@ -59,8 +68,10 @@ class Recorder:
     def frames(self) -> int:
         return len(self.ds.dimensions["time"])
 
-    def append(self, t: float, values: dict[str, float], snapshot: dict[str, np.ndarray] | None = None) -> None:
-        k = self.frames
+    def append(self, t: float, values: dict[str, float], snapshot: dict[str, np.ndarray] | None = None,
+               index: int | None = None) -> None:
+        """Write frame ``index`` (default: the next one) and sync it to disk."""
+        k = self.frames if index is None else index
         self.ds["time"][k] = t
         for name, value in values.items():
             self.ds[name][k] = value

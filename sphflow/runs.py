@@ -9,8 +9,9 @@ from pathlib import Path
 from typing import Callable
 
 from . import __version__, registry
+from .checkpoint import Checkpoint, checkpoint_path
 from .compose import Model, compose
-from .config import Case
+from .config import Case, CaseError
 from .output import Recorder
 from .plugin import Frame
 from .simulation import Simulation
@@ -75,10 +76,28 @@ def stop_on_signals():
             signal.signal(s, h)
 
 
+def _checkpoint_to_resume(case: Case, dataset: Path) -> Checkpoint:
+    path = checkpoint_path(dataset)
+    if not path.exists():
+        raise CaseError(f"--resume: no checkpoint {path} (the run wrote no frame yet, or it completed)")
+    checkpoint = Checkpoint.load(path)
+    if checkpoint.case_yaml != case.to_yaml():
+        raise CaseError(f"--resume: {path} belongs to another case; resume with the same case file and --set options")
+    if not (dataset.exists() or dataset.with_name(dataset.name + ".part").exists()):
+        raise CaseError(f"--resume: the dataset {dataset} of that checkpoint is gone")
+    return checkpoint
+
+
 def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | None = None,
-             should_stop: Callable[[], bool] = lambda: False) -> RunResult:
-    """Run ``case`` and write ``out_dir/<case.name>.nc``; never raises for a run that goes bad."""
+             should_stop: Callable[[], bool] = lambda: False, resume: bool = False) -> RunResult:
+    """Run ``case`` and write ``out_dir/<case.name>.nc``; never raises for a run that goes bad.
+
+    ``resume`` continues an interrupted run from its last checkpoint (CaseError if there is
+    none, or it belongs to another case)."""
     start = time.perf_counter()
+    dataset = Path(out_dir) / f"{case.name}.nc"
+    checkpoint = _checkpoint_to_resume(case, dataset) if resume else None
+    earlier = checkpoint.wall_time_s if checkpoint else 0.0
     model = compose(case)
     sim = Simulation(model)
     P = sim.particles
@@ -94,10 +113,14 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
         **_plugin_attrs(model),
         **{f"reference_{k}": v for k, v in sim.reference.items()},
     }
-    recorder = Recorder(Path(out_dir) / f"{case.name}.nc", _variables(model), attrs,
-                        (P.n, P.dim) if case.output.snapshots else None)
+    recorder = Recorder(dataset, _variables(model), attrs, (P.n, P.dim) if case.output.snapshots else None,
+                        resume=checkpoint is not None)
 
-    def on_frame(frame: Frame) -> None:
+    def on_checkpoint(c: Checkpoint) -> None:
+        c.wall_time_s = earlier + time.perf_counter() - start
+        c.save(checkpoint_path(dataset))
+
+    def on_frame(frame: Frame, index: int) -> None:
         values = {}
         for diag, opts in _diagnostics(model):
             values.update(diag.compute(frame, opts))
@@ -105,10 +128,10 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
         if case.output.snapshots:
             order = P.in_creation_order()
             snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.rhs_fn.p[order]}
-        recorder.append(frame.t, values, snapshot)
+        recorder.append(frame.t, values, snapshot, index)
 
-    outcome = sim.run(on_frame, on_step, should_stop)
-    wall = time.perf_counter() - start
+    outcome = sim.run(on_frame, on_step, should_stop, on_checkpoint, checkpoint)
+    wall = earlier + time.perf_counter() - start
     path = recorder.finish(outcome.status, {
         "message": outcome.message,
         "wall_time_s": wall,
@@ -117,5 +140,7 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
         "t_reached": outcome.t,
         "pairs_last_rhs": int(sim.rhs_fn.npairs.sum()),
     })
+    if outcome.status == "completed":
+        checkpoint_path(dataset).unlink(missing_ok=True)
     return RunResult(path, outcome.status, outcome.message, wall, outcome.steps, sim.rhs_fn.evaluations, P.n)
 

@@ -13,6 +13,7 @@ from typing import Callable
 
 import numpy as np
 
+from .checkpoint import Checkpoint
 from .compose import Model
 from .health import Diverged, HealthMonitor
 from .neighbors import NonFinitePositions
@@ -71,23 +72,47 @@ class Simulation:
     # -----------------------------------------------------------------------------------------
     def run(
         self,
-        on_frame: Callable[[Frame], None],
+        on_frame: Callable[[Frame, int], None],
         on_step: Callable[[float, int], None] | None = None,
         should_stop: Callable[[], bool] = lambda: False,
+        on_checkpoint: Callable[[Checkpoint], None] | None = None,
+        resume: Checkpoint | None = None,
     ) -> Outcome:
-        """Advance to t_end, calling ``on_frame`` at t = 0, every ``output.every`` and t_end.
+        """Advance to t_end, calling ``on_frame(frame, index)`` at t = 0, every ``output.every``
+        and t_end, and ``on_checkpoint`` just before each frame; ``resume`` restarts from one.
 
         ``should_stop`` is polled after every step, so a signal ends the run between steps
         and never in the middle of writing a frame."""
         case = self.model.case
         t_end, every = case.time.t_end, case.output.every
         P = self.particles
-        t, steps, k = 0.0, 0, 1
-        try:
-            on_frame(self.frame(0.0))
+        if resume is None:
+            t, steps, k, index = 0.0, 0, 1, 0
             dt0 = min(self.dt_limits().values())
+            box = np.array([P.x.min(axis=0), P.x.max(axis=0)]) if P.n else np.zeros((2, P.dim))
+        else:
+            t, steps, k, index, dt0, box = (resume.t, resume.steps, resume.next_target, resume.frame_index,
+                                            resume.dt0, resume.x0_box)
+            P.x, P.v, P.rho, P.m, P.pid = resume.x, resume.v, resume.rho, resume.m, resume.pid
+            self.rhs_fn.evaluations = resume.rhs_evaluations
+
+        def emit() -> None:
+            nonlocal index
+            self.rhs_fn.neighbours.invalidate()  # the same list in a resumed run
+            before = self.rhs_fn.evaluations  # a resumed run repeats this frame's evaluation
+            frame = self.frame(t)
+            if on_checkpoint is not None:
+                on_checkpoint(Checkpoint(t=t, steps=steps, next_target=k, frame_index=index,
+                                         rhs_evaluations=before, wall_time_s=0.0,
+                                         dt0=dt0, x0_box=box,
+                                         x=P.x, v=P.v, rho=P.rho, m=P.m, pid=P.pid, case_yaml=case.to_yaml()))
+            on_frame(frame, index)
+            index += 1
+
+        try:
             monitor = HealthMonitor(case.fluid.rho0, case.health.max_density_deviation,
-                                    case.health.max_extent_growth, P.x, dt0)
+                                    case.health.max_extent_growth, box, dt0)
+            emit()
             while t < t_end:
                 target = min(k * every, t_end)
                 dt = _step_towards(min(self.dt_limits().values()), target - t)
@@ -99,8 +124,8 @@ class Simulation:
                     P.permute(self.rhs_fn.neighbours.cells.order)
                     self.rhs_fn.neighbours.invalidate()
                 if t >= target:
-                    on_frame(self.frame(t))
                     k += 1
+                    emit()
                 if on_step is not None:
                     on_step(t, steps)
                 if should_stop():

@@ -4,6 +4,7 @@ import subprocess
 import time
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from support import SPHFLOW
@@ -52,3 +53,44 @@ def test_unstable_run_stops_as_diverged_and_keeps_its_frames(tmp_path):
         assert ds.sizes["time"] >= 1
         for name in ds.data_vars:
             assert np.isfinite(ds[name]).all(), name
+
+
+def _run_args(out, *extra):
+    return [str(SPHFLOW), "run", CASE, "--out", str(out), "--set", "discretization.resolution=20",
+            "--set", "time.t_end=0.3", "--set", "output.every=0.01", *extra]
+
+
+def _stop_after_frames(out, sig, frames=5):
+    proc = subprocess.Popen(_run_args(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    part = out / "stretch.nc.part"
+    deadline = time.time() + 300
+    while frames_written(part) < frames and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    proc.send_signal(sig)
+    proc.communicate(timeout=120)
+    return proc.returncode
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_resume_gives_the_uninterrupted_result_bit_for_bit(tmp_path, monkeypatch, sig):
+    """A run stopped by SIGTERM (finished as interrupted) or killed outright (-9: the .part file
+    and the checkpoint stay) resumes from its last checkpoint and ends with exactly the same
+    dataset as a run never stopped (same frames, same values to the last bit)."""
+    monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
+    full = subprocess.run(_run_args(tmp_path / "full"), capture_output=True, text=True, timeout=300)
+    assert full.returncode == 0, full.stderr
+    code = _stop_after_frames(tmp_path / "cut", sig)
+    assert code == (130 if sig == signal.SIGTERM else -signal.SIGKILL)
+    resumed = subprocess.run(_run_args(tmp_path / "cut", "--resume"), capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    with xr.open_dataset(tmp_path / "full" / "stretch.nc") as a, xr.open_dataset(tmp_path / "cut" / "stretch.nc") as b:
+        assert b.attrs["status"] == "completed" and a.sizes["time"] == b.sizes["time"] == 31
+        xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
+        assert a.attrs["rhs_evaluations"] == b.attrs["rhs_evaluations"]
+    assert not (tmp_path / "cut" / "stretch.ckpt.npz").exists()
+
+
+def test_resume_refuses_another_case(tmp_path):
+    assert _stop_after_frames(tmp_path, signal.SIGTERM) == 130
+    res = subprocess.run(_run_args(tmp_path, "--resume", "--set", "fluid.nu=0.04"), capture_output=True, text=True)
+    assert res.returncode == 2 and "another case" in res.stderr and "Traceback" not in res.stderr
