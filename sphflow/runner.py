@@ -49,6 +49,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 from rich.text import Text
 
+from .checkpoint import checkpoint_path
 from .compose import compose
 from .config import Case, CaseError, _read_yaml, _set_path, case_from_dict
 from .output import SNAPSHOT_FIELDS, write_dataset
@@ -402,18 +403,21 @@ def execute(job: Job) -> Ended:
     same files beside it."""
     start = time.perf_counter()
     env = {**os.environ, **({"NUMBA_NUM_THREADS": "1"} if job.single_thread else {})}
+    part = job.dataset.with_name(job.dataset.name + ".part")
     cmd = [sys.executable, "-m", "sphflow", "run", job.case_file, "--out", job.runs_dir]
     with open(job.log_file, "a") as log:
         fcntl.flock(log, fcntl.LOCK_EX)
         log.truncate(0)
+        if checkpoint_path(job.dataset).exists() and (job.dataset.exists() or part.exists()):
+            cmd.append("--resume")  # an interrupted or killed attempt: go on from its checkpoint
+        else:
+            for leftover in (job.dataset, part):
+                leftover.unlink(missing_ok=True)  # the files of a run are those of its last attempt
         log.write(shlex.join(cmd) + "\n")
         log.flush()
-        for leftover in (job.dataset, job.dataset.with_name(job.dataset.name + ".part")):
-            leftover.unlink(missing_ok=True)  # the files of a run are those of its last attempt
         child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, env=env,
                                  preexec_fn=_die_with_parent)
         code = _wait(child, job.timeout)
-    job.dataset.with_name(job.dataset.name + ".part").unlink(missing_ok=True)  # of a crashed child
     status, message = _outcome(job, code)
     return Ended(status, message, time.perf_counter() - start)
 

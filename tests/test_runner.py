@@ -2,6 +2,7 @@
 before anything runs, and every run's outcome reaches the manifest."""
 import io
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -142,3 +143,47 @@ def test_richardson_and_pareto_front():
     assert observed and p == pytest.approx(1.5) and e_inf == pytest.approx(1.0)
     assert richardson(r[1:], 1.0 + 3.0 * r[1:] ** -2.0) == pytest.approx((1.0, 2.0, False))
     assert list(pareto_front(np.array([3.0, 1.0, 2.0, 4.0]), np.array([0.1, 0.5, 0.6, 0.05]))) == [1, 0, 3]
+
+
+def _children_running(case_dir: Path) -> list[int]:
+    """PIDs of `sphflow run` children working on a case file in ``case_dir``."""
+    pids = []
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit():
+            try:
+                cmd = (proc / "cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if b"run" in cmd and any(str(case_dir).encode() in part for part in cmd):
+                pids.append(int(proc.name))
+    return pids
+
+
+def test_a_worker_that_dies_fails_only_its_run_which_resume_continues(tmp_path):
+    """SIGKILL one run's process mid-run: that run is failed, the others complete; the sweep
+    run again resumes the failed one from its checkpoint and completes it."""
+    body = ("set: {time.t_end: 1.0, output.every: 0.01}\n"
+            "grid:\n  physics.viscous: [monaghan_gingold, morris]\n  discretization.resolution: [8]\n")
+    out = tmp_path / "sweep"
+    proc = subprocess.Popen([sys.executable, "-c",
+                             "import sys; from sphflow.runner import load_sweep, run_sweep; "
+                             "run_sweep(load_sweep(sys.argv[1]), sys.argv[2], workers=1)",
+                             str(sweep_file(tmp_path, body)), str(out)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline, victim = time.time() + 120, None
+    while time.time() < deadline and victim is None:
+        parts = list((out / "runs").glob("*.nc.part")) if (out / "runs").exists() else []
+        pids = _children_running(out)
+        if parts and pids and any(p.stat().st_size > 20_000 for p in parts):
+            victim = pids[0]
+        time.sleep(0.05)
+    assert victim is not None
+    os.kill(victim, signal.SIGKILL)
+    proc.wait(timeout=300)
+    first = sorted(r.status for r in Manifest.load(out).runs.values())
+    assert first == ["completed", "failed"], first
+    failed = next(r for r in Manifest.load(out).runs.values() if r.status == "failed")
+    manifest = run_sweep(load_sweep(sweep_file(tmp_path, body)), out, workers=1)
+    assert [r.status for r in manifest.runs.values()] == ["completed", "completed"]
+    assert "--resume" in (out / "logs" / f"{failed.id}.log").read_text()
+    assert not [p for p in out.rglob("*") if p.suffix in (".part", ".tmp")]
