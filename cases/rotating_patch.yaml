@@ -10,7 +10,8 @@ scene:
   l2: 0.1
   omega0: 1.0
   beta: 0.39269908169872414   # pi / 8 [1/s]
-  layout: lattice             # MG's initial P_V: -1.2% on the lattice, -5.2% on rings (R/dx = 50)
+  layout: rings               # smooth in time; a clipped lattice starts closer (MG P_V -1.2% vs
+                              # -5.2% at R/dx = 50) but its ragged rim reorganises near t = 4 s (+15%)
 fluid:
   rho0: 1.0
   nu: 0.001

@@ -1,17 +1,17 @@
 #!/usr/bin/env python3
 """Regenerate every figure, table and data file of docs/validation.md from two sweeps.
 
-    sphflow sweep cases/sweeps/validation_stretch.yaml  --out sweeps/validation_stretch
-    sphflow sweep cases/sweeps/rotating_resolution.yaml --out sweeps/rotating_resolution
-    python docs/validation.py [--stretch sweeps/validation_stretch] [--rotating sweeps/rotating_resolution]
+    sphflow sweep cases/sweeps/validation_stretch.yaml       --out sweeps/validation_stretch
+    sphflow sweep cases/sweeps/validation_stretch_delta.yaml --out sweeps/validation_stretch_delta
+    sphflow sweep cases/sweeps/rotating_resolution.yaml      --out sweeps/rotating_resolution
+    python docs/validation.py [--stretch DIR] [--delta DIR] [--rotating DIR]
 
 Writes docs/figures/fig4_rotating_dEk_dt.png, fig7_stretch_dEk_dt.png, fig7_stretch_Ek_error.png,
 docs/data/*.csv (the series behind the figures), and prints the report's tables as markdown.
 
 The stretching square has no exact solution after t = 0. Its reference E_k(t) is the
-Richardson extrapolation of the MG series at the three finest resolutions, with the order
-observed at each time; its error bar is the spread between that and the first-order (p = 1)
-extrapolation, which brackets it. The rotating patch is compared with its exact 1D solution.
+Richardson extrapolation of the MG series at the three finest resolutions (see ``richardson``
+for the order and the error bar). The rotating patch is compared with its exact 1D solution.
 """
 from __future__ import annotations
 
@@ -35,21 +35,28 @@ def figure(nrows=1):
 
 def richardson(ek: xr.DataArray) -> tuple[xr.DataArray, xr.DataArray, xr.DataArray]:
     """Reference E_k(t) from the three finest resolutions (refinement ratio 2), its error bar
-    and the observed order. Where the differences do not shrink monotonically the order is
-    taken as 1 (the scheme's first order at fixed h/dx)."""
-    coarse, mid, fine = (ek.isel(resolution=k) for k in (-3, -2, -1))
+    and the order used.
+
+    Where the differences shrink monotonically the observed order p = log2(d1/d2) is used,
+    clipped to [0.5, 3] (a near-zero d2 would otherwise extrapolate without bound), and the
+    error bar is the distance to the first-order (p = 1) extrapolation. Where they do not
+    (early times, when the resolutions differ by round-off-sized amounts of either sign) the
+    finest run is the reference and |d1| + |d2| its error bar."""
+    coarse, mid, fine = (ek.isel(resolution=k).drop_vars("resolution") for k in (-3, -2, -1))
     d1, d2 = mid - coarse, fine - mid
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = d1 / d2
-        order = xr.where((ratio > 1.0) & np.isfinite(ratio), np.log2(ratio), 1.0)
-    extrapolated = fine + d2 / (2.0**order - 1.0)
-    first_order = fine + d2
-    return extrapolated, np.abs(extrapolated - first_order), order
+    monotone = (ratio > 1.0) & np.isfinite(ratio)
+    order = xr.where(monotone, np.log2(ratio.where(monotone, 2.0)).clip(0.5, 3.0), np.nan)
+    extrapolated = xr.where(monotone, fine + d2 / (2.0 ** order.fillna(1.0) - 1.0), fine)
+    bar = xr.where(monotone, np.abs(extrapolated - (fine + d2)), np.abs(d1) + np.abs(d2))
+    return extrapolated, bar, order
 
 
-def stretch(sweep: Path, tables: list[str]) -> None:
+def stretch(sweep: Path, tables: list[str]) -> xr.DataArray:
     ds = xr.open_dataset(sweep / "sweep.nc")
-    ds = ds.sel(time=ds.time[np.isfinite(ds.kinetic_energy.sel(viscous=MG)).all("resolution")])
+    recorded = np.isfinite(ds.kinetic_energy.sel(viscous=MG)).all("resolution").values
+    ds = ds.isel(time=np.flatnonzero(recorded))
     res = ds.resolution.values
     ek = ds.kinetic_energy
     ek0 = ek.isel(time=0)
@@ -95,12 +102,12 @@ def stretch(sweep: Path, tables: list[str]) -> None:
                   f"{float(ref.isel(time=-1) / ref.isel(time=0)):.4f} ± {float(bar.isel(time=-1) / ref.isel(time=0)):.4f}, "
                   f"Richardson order at t A0 = 1: {float(order.isel(time=-1)):.2f}; observed order of the MG E_k error "
                   f"at t A0 = 1 over L/dx >= {res[1]}: {observed:.2f})\n\n" + "\n".join(rows))
-    xr.Dataset({
-        "Ek_MG": ek.sel(viscous=MG), "Ek_Morris": ek.sel(viscous=MORRIS),
-        "PV_MG": ds.viscous_power.sel(viscous=MG), "PV_Morris": ds.viscous_power.sel(viscous=MORRIS),
-    }).to_dataframe().unstack("resolution").to_csv(DOCS / "data" / "stretch_energy.csv", float_format="%.8g")
-    xr.Dataset({"Ek_reference": ref, "Ek_reference_error_bar": bar, "richardson_order": order}).to_dataframe().to_csv(
+    ds[["kinetic_energy", "viscous_power"]].to_dataframe().unstack(["viscous", "resolution"]).to_csv(
+        DOCS / "data" / "stretch_energy.csv", float_format="%.8g")
+    xr.Dataset({"Ek_reference": ref, "Ek_reference_error_bar": bar, "richardson_order": order}).drop_vars(
+        "viscous", errors="ignore").to_dataframe().to_csv(
         DOCS / "data" / "stretch_reference.csv", float_format="%.8g")
+    return ref
 
 
 def rotating(sweep: Path, tables: list[str]) -> None:
@@ -108,42 +115,60 @@ def rotating(sweep: Path, tables: list[str]) -> None:
     res = ds.resolution.values
     fine = dict(resolution=res[-1])
     fig, (ax,) = figure()
-    for v, style in ((MG, "-"), (MORRIS, "--")):
-        ax.plot(ds.time, ds.viscous_power.sel(viscous=v, **fine), style, label=f"{v}, P_V, R/dx = {res[-1]}")
-    ax.plot(ds.time, ds.dEk_dt_exact.sel(viscous=MG, **fine), "k-.", label="exact: -int 2 mu D:D")
-    ax.plot(ds.time, ds.morris_rate_exact.sel(viscous=MG, **fine), "k:", label="Morris limit on the exact field")
+    for (layout, v), style in {("rings", MG): "C0-", ("rings", MORRIS): "C1--", ("lattice", MG): "C0:"}.items():
+        ax.plot(ds.time, ds.viscous_power.sel(layout=layout, viscous=v, **fine), style, lw=1.5 if layout == "rings" else 1,
+                label=f"{v}, P_V, {layout}, R/dx = {res[-1]}")
+    exact = ds.sel(layout="rings", viscous=MG, **fine)
+    ax.plot(ds.time, exact.dEk_dt_exact, "k-.", label="exact: -int 2 mu D:D")
+    ax.plot(ds.time, exact.morris_rate_exact, "k:", label="Morris limit on the exact field")
     ax.set(xlabel="t [s]", ylabel="dE_k/dt / rho0  [W m-1 per kg m-3]", title="Rotating patch: dissipation (paper fig. 4)")
     ax.legend(fontsize="small")
     fig.savefig(DOCS / "figures" / "fig4_rotating_dEk_dt.png", dpi=120)
 
-    rows = ["| R/dx | particles | MG P_V error at t = 0 | MG max |P_V error| over the run | Morris P_V(0)/exact (theory 3.391) "
+    rows = ["| layout | R/dx | particles | MG P_V error at t = 0 | MG max |P_V error| | Morris P_V(0)/exact (theory 3.391) "
             "| Morris P_V / its own-field limit, max deviation | MG E_k error at the end | MG angular momentum drift "
-            "| wall MG, Morris [s] |", "|---|---|---|---|---|---|---|---|---|"]
-    for r in res:
-        mg, mo = ds.sel(viscous=MG, resolution=r), ds.sel(viscous=MORRIS, resolution=r)
-        L = mg.angular_momentum
-        rows.append(
-            f"| {r} | {int(mg.n_particles)} | {100 * float(mg.viscous_power_error[0]):+.2f}% "
-            f"| {100 * float(np.abs(mg.viscous_power_error).max()):.2f}% "
-            f"| {float(mo.viscous_power[0] / mo.dEk_dt_exact[0]):.3f} "
-            f"| {100 * float(np.abs(mo.viscous_power / mo.dissipation_mu_gradu2 - 1).max()):.2f}% "
-            f"| {100 * float(mg.kinetic_energy_error[-1]):+.2f}% | {float(np.abs(L / L[0] - 1).max()):.1e} "
-            f"| {float(mg.wall_time_s):.0f}, {float(mo.wall_time_s):.0f} |")
-    tables.append("Rotating patch\n\n" + "\n".join(rows))
+            "| wall MG, Morris [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for layout in ds.layout.values:
+        for r in res:
+            mg, mo = (ds.sel(layout=layout, viscous=v, resolution=r) for v in (MG, MORRIS))
+            L = mg.angular_momentum
+            rows.append(
+                f"| {layout} | {r} | {int(mg.n_particles)} | {100 * float(mg.viscous_power_error[0]):+.2f}% "
+                f"| {100 * float(np.abs(mg.viscous_power_error).max()):.2f}% "
+                f"| {float(mo.viscous_power[0] / mo.dEk_dt_exact[0]):.3f} "
+                f"| {100 * float(np.abs(mo.viscous_power / mo.dissipation_mu_gradu2 - 1).max()):.2f}% "
+                f"| {100 * float(mg.kinetic_energy_error[-1]):+.2f}% | {float(np.abs(L / L[0] - 1).max()):.1e} "
+                f"| {float(mg.wall_time_s):.0f}, {float(mo.wall_time_s):.0f} |")
+    tables.append("Rotating patch, t in [0, 20] s\n\n" + "\n".join(rows))
     ds[["viscous_power", "dEk_dt_exact", "morris_rate_exact", "kinetic_energy", "kinetic_energy_exact",
-        "angular_momentum"]].to_dataframe().unstack(["viscous", "resolution"]).to_csv(
+        "angular_momentum"]].to_dataframe().unstack(["layout", "viscous", "resolution"]).to_csv(
         DOCS / "data" / "rotating_energy.csv", float_format="%.8g")
+
+
+def delta(sweep: Path, reference: xr.DataArray, tables: list[str]) -> None:
+    """E_k(1) with delta-SPH against the (delta = 0) Richardson reference."""
+    ds = xr.open_dataset(sweep / "sweep.nc")
+    ek = ds.kinetic_energy
+    end = ek.isel(time=-1) / ek.isel(time=0)
+    ref_end = float(reference.isel(time=-1) / reference.isel(time=0))
+    rows = ["| L/dx | E_k(1)/E_k0, delta = 0.1 | error against the reference |", "|---|---|---|"]
+    for r in ds.resolution.values:
+        e = float(end.sel(resolution=r))
+        rows.append(f"| {r} | {e:.4f} | {100 * (e / ref_end - 1):+.2f}% |")
+    tables.append("Stretching square, MG with delta-SPH (Molteni-Colagrossi, delta = 0.1)\n\n" + "\n".join(rows))
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--stretch", type=Path, default=Path("sweeps/validation_stretch"))
+    ap.add_argument("--delta", type=Path, default=Path("sweeps/validation_stretch_delta"))
     ap.add_argument("--rotating", type=Path, default=Path("sweeps/rotating_resolution"))
     a = ap.parse_args()
     (DOCS / "figures").mkdir(exist_ok=True)
     (DOCS / "data").mkdir(exist_ok=True)
     tables: list[str] = []
-    stretch(a.stretch, tables)
+    reference = stretch(a.stretch, tables)
+    delta(a.delta, reference, tables)
     rotating(a.rotating, tables)
     print("\n\n".join(tables))
 

@@ -26,11 +26,14 @@ def runs(tmp_path_factory):
 
 
 def test_mg_viscous_power_follows_the_exact_rate(runs):
-    """Within 3% over the run at R/dx = 25 (the lattice anisotropy of MG: -2% at t = 0)."""
+    """Within 7% over the run at R/dx = 25, and never further off than at t = 0: the offset is
+    MG's lattice anisotropy on rings at h/dx = 4/3 (PHYSICS.md 4.4: -4.9% at R/dx = 200; -6.0%
+    measured here at t = 0), not a free-surface error, and it does not grow as the flow evolves."""
     ds = runs["monaghan_gingold"]
     assert ds.attrs["status"] == "completed"
-    assert np.abs(ds.viscous_power_error).max() < 0.03, ds.viscous_power_error.values
-    assert np.abs(ds.kinetic_energy_error).max() < 0.02  # lattice staircase + rho0 + p/c0^2
+    err = np.abs(ds.viscous_power_error)
+    assert err.max() < 0.07 and err.max() <= err[0] + 0.005, ds.viscous_power_error.values
+    assert np.abs(ds.kinetic_energy_error).max() < 0.005  # rho = rho0 + p/c0^2 and the ring areas
 
 
 def test_each_operator_dissipates_its_own_continuous_limit(runs):
