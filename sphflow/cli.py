@@ -10,7 +10,7 @@ import numpy as np
 import typer
 from rich.table import Table
 
-from . import cli_analysis, cli_runner, registry
+from . import cli_analysis, cli_outputs, cli_runner, registry
 from .compose import Model, compose
 from .config import Case, load_case, parse_overrides
 from .console import BAD_INPUT, bad_input, err, fail, out
@@ -140,7 +140,8 @@ def analyze_surface(
         print(plot)
 
 
-for command in (cli_runner.sweep, cli_runner.status, cli_runner.report):
+for command in (cli_runner.sweep, cli_runner.status, cli_runner.report, cli_outputs.export, cli_outputs.plot,
+                cli_outputs.schema):
     app.command()(command)
 analyze_app.command("profile")(cli_analysis.profile)
 

@@ -106,13 +106,15 @@ class ViscousOperator:
     with alpha, beta times vol_i symmetric conserves linear momentum.
 
     ``interior_limit = (a, b)`` declares the continuous limit with full kernel support:
-    <div V> -> a mu lap(u) + b mu grad(div u). Tests and the conformance kit check it.
+    <div V> -> a mu lap(u) + b mu grad(div u). Tests and the conformance kit check it. An
+    operator whose limit depends on its options or the dimension gives a function
+    ``interior_limit(ctx, opts) -> (a, b)``, or ``None`` for no linear limit (a switch).
     """
 
     name: str
     pair: Callable[..., tuple[float, float]]
     parameters: Callable[[OperatorContext, Any], np.ndarray]
-    interior_limit: tuple[float, float]
+    interior_limit: tuple[float, float] | Callable[[OperatorContext, Any], tuple[float, float] | None] | None
     conserves: frozenset[str] = frozenset({"linear_momentum"})
     options: type[Options] = Options
     uses_d2w: bool = False

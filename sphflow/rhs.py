@@ -6,6 +6,7 @@ plugin authors checking an operator.
 """
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,17 +28,27 @@ class Physics:
     diffusion: float = 0.0  # delta h c0 of the density-diffusion term, 0 for none
 
 
+def _plugin(kind: str, ref: str):
+    """(object, target) of a registered name, or of a "module:attribute" target (a plugin
+    under test that no distribution registers yet)."""
+    if ":" in ref:
+        module, attr = ref.split(":", 1)
+        return getattr(importlib.import_module(module), attr), ref
+    return registry.get(kind, ref), registry.info(kind, ref).target
+
+
 class RightHandSide:
     def __init__(self, n: int, phys: Physics, kernel: str, viscous: str | None = None,
                  viscous_options=None, forces=()):
-        """``kernel`` and ``viscous`` are registered plugin names; ``forces`` (Force, prm) pairs."""
+        """``kernel`` and ``viscous``: registered names or "module:attribute" targets;
+        ``forces``: (Force, prm) pairs."""
         self.phys = phys
-        self.kernel = registry.get("kernel", kernel)
-        op = registry.get("viscous", viscous) if viscous else None
+        self.kernel, kernel_target = _plugin("kernel", kernel)
+        op, viscous_target = _plugin("viscous", viscous) if viscous else (None, None)
         self.loop = codegen.load(codegen.LoopSpec(
             dim=phys.dim,
-            kernel_target=registry.info("kernel", kernel).target,
-            viscous_target=registry.info("viscous", viscous).target if op else None,
+            kernel_target=kernel_target,
+            viscous_target=viscous_target,
             uses_d2w=bool(op and op.uses_d2w),
             density_diffusion=phys.diffusion > 0,
             support=self.kernel.support,

@@ -11,8 +11,6 @@ computed here independently with numpy. The pair loop must equal them to round-o
 moments themselves tend to the continuum ones (G = dd + dd + dd, M = d), which gives the
 interior limits mu lap u + 2 mu grad div u (MG) and mu lap u (Morris) as h/dx grows.
 """
-import itertools
-
 import numpy as np
 import pytest
 
@@ -146,12 +144,13 @@ def test_coincident_and_isolated_particles_give_finite_zero_forces():
         assert np.isfinite(r.acc).all() and (r.acc == 0).all() and (r.drho == 0).all()
 
 
-def test_kernel_choices_all_run_in_the_loop():
-    """Every registered kernel composes with every operator in 1D, 2D and 3D."""
-    for kernel, viscous in itertools.product(registry.names("kernel"), registry.names("viscous")):
+def test_every_kernel_runs_in_the_loop_in_every_dimension():
+    """Each registered kernel compiles into the pair loop in 1D, 2D and 3D (with MG; every
+    operator runs through the loop in 2D and 3D in tests/test_conformance.py)."""
+    for kernel in registry.names("kernel"):
         k = registry.get("kernel", kernel)
         for dim in k.dims:
             x, v, rho, m, dx = disordered_cloud(dim, n_side=5)
             r = evaluate(x, v, rho, m, Physics(dim=dim, h=k.default_h_over_dx * dx, rho0=1.0, c0=1.0, mu=1.0),
-                         kernel, viscous)
+                         kernel, "monaghan_gingold")
             assert np.isfinite(r.acc).all() and r.npairs.sum() > 0

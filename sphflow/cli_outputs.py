@@ -1,0 +1,273 @@
+"""Typer commands for what users do with a run: ``sphflow export``, ``sphflow plot``, ``sphflow schema``.
+
+Registered in :mod:`sphflow.cli` with ``app.command()(...)``. xarray, matplotlib and pyevtk are
+imported inside the commands, so other commands do not pay for them. Bad input (a missing file,
+a file that is not a run dataset, a run without snapshots for ``export``) is one message and
+exit status 2.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from .console import err, fail
+
+FIELDS = ("speed", "rho", "p", "vx", "vy", "vz")
+
+
+def _open_run(run: Path):
+    """The run dataset, loaded; any problem with the file is bad input."""
+    import xarray as xr
+
+    if not run.exists():
+        fail(f"{run}: no such file")
+    if run.is_dir():
+        fail(f"{run}: is a folder; give a run dataset such as {run / 'stretch.nc'}")
+    try:
+        with xr.open_dataset(run) as ds:
+            ds = ds.load()
+    except Exception as exc:  # netCDF4/HDF5 raise several types for a file that is not a dataset
+        fail(f"{run}: cannot be read as a netCDF run dataset ({exc.__class__.__name__})")
+    if "time" not in ds.dims:
+        fail(f"{run}: not a sphflow run dataset (no time axis)")
+    return ds
+
+
+def _snapshot_frames(ds):
+    """Indices of the frames whose particle positions were written (all finite)."""
+    import numpy as np
+
+    if "x" not in ds:
+        return []
+    x = ds["x"].values
+    return [k for k in range(x.shape[0]) if np.isfinite(x[k]).all()]
+
+
+def _no_snapshots(run: Path) -> None:
+    fail(f"{run}: the run kept no particle snapshots; set 'output.snapshots: true' in the case "
+         "(or --set output.snapshots=true) and run it again")
+
+
+# ---------------------------------------------------------------------------------------------
+# export
+
+
+def export(
+    run: Path = typer.Argument(..., help="run dataset (.nc) written with output.snapshots: true"),
+    vtk: Path = typer.Option(..., "--vtk", help="folder for one .vtu file per frame and the .pvd time series"),
+):
+    """Write the particle snapshots of a run as VTK files with a .pvd time series (open it in ParaView).
+
+    Each frame is DIR/<run>_<frame>.vtu (unstructured points with velocity, speed, density and
+    pressure); DIR/<run>.pvd lists them with their simulated times."""
+    import numpy as np
+    from pyevtk.hl import pointsToVTK
+    from pyevtk.vtk import VtkGroup
+
+    ds = _open_run(run)
+    frames = _snapshot_frames(ds)
+    if not frames:
+        _no_snapshots(run)
+    if vtk.exists() and not vtk.is_dir():
+        fail(f"--vtk {vtk}: is a file; give a folder")
+    try:
+        vtk.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        fail(f"--vtk {vtk}: cannot create the folder ({exc.strerror})")
+    stem = run.name[: -len(".nc")] if run.name.endswith(".nc") else run.stem
+    group = VtkGroup(str(vtk / stem))
+    x_all, v_all = ds["x"].values, ds["v"].values
+    n, dim = x_all.shape[1], x_all.shape[2]
+    for k in frames:
+        pos = np.zeros((3, n))
+        vel = np.zeros((3, n))
+        pos[:dim] = x_all[k].T
+        vel[:dim] = np.nan_to_num(v_all[k].T)
+        data = {
+            "velocity": tuple(np.ascontiguousarray(c) for c in vel),
+            "speed": np.ascontiguousarray(np.sqrt((vel**2).sum(axis=0))),
+        }
+        for name in ("rho", "p"):
+            if name in ds:
+                data[name] = np.ascontiguousarray(ds[name].values[k], dtype=np.float64)
+        path = pointsToVTK(str(vtk / f"{stem}_{k:04d}"), *(np.ascontiguousarray(c) for c in pos), data=data)
+        group.addFile(filepath=path, sim_time=float(ds["time"].values[k]))
+    group.save()
+    err.print(f"{len(frames)} frames of {n} particles ({dim}D) written to {vtk}")
+    print(vtk / f"{stem}.pvd")
+
+
+# ---------------------------------------------------------------------------------------------
+# plot
+
+
+def _field_values(ds, k: int, field: str):
+    import numpy as np
+
+    if field == "speed":
+        return np.sqrt((ds["v"].values[k] ** 2).sum(axis=1)), "|u| [m s-1]"
+    if field in ("vx", "vy", "vz"):
+        c = "xyz".index(field[1])
+        if c >= ds["v"].shape[2]:
+            fail(f"--field {field}: the run is {ds['v'].shape[2]}D")
+        return ds["v"].values[k][:, c], f"u_{field[1]} [m s-1]"
+    units = ds[field].attrs.get("units", "")
+    return ds[field].values[k], f"{field} [{units}]" if units else field
+
+
+def plot(
+    run: Path = typer.Argument(..., help="run dataset (.nc)"),
+    out: Path = typer.Option(..., "--out", help="image file, e.g. run.png (format from the suffix)"),
+    field: str = typer.Option("speed", "--field", help=f"particle colouring: {', '.join(FIELDS)}"),
+):
+    """Energy histories of a run and, where it kept snapshots, its particles at the last one
+    coloured by a field."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    if field not in FIELDS:
+        fail(f"--field {field}: choose one of {', '.join(FIELDS)}")
+    if out.is_dir():
+        fail(f"--out {out}: is a folder; give a file name such as {out / 'run.png'}")
+    supported = plt.figure().canvas.get_supported_filetypes()
+    plt.close("all")
+    if out.suffix.lower().lstrip(".") not in supported:
+        fail(f"--out {out}: unknown image format '{out.suffix}'; use one of {', '.join('.' + s for s in sorted(supported))}")
+    ds = _open_run(run)
+    frames = _snapshot_frames(ds)
+    t = ds["time"].values
+    energy = [v for v in ("kinetic_energy", "kinetic_energy_exact") if v in ds]
+    rates = [v for v in ("dEk_dt", "viscous_power", "dissipation_2muDD", "dissipation_mu_gradu2", "dEk_dt_exact") if v in ds]
+    panels = (1 if energy else 0) + (1 if rates else 0) + (1 if frames else 0)
+    if panels == 0:
+        fail(f"{run}: nothing to plot (no energy diagnostics and no particle snapshots)")
+    fig = plt.figure(figsize=(5.2 * panels, 4.4), layout="constrained")
+    i = 0
+    if energy:
+        i += 1
+        ax = fig.add_subplot(1, panels, i)
+        for name in energy:
+            ax.plot(t, ds[name].values, "--" if name.endswith("_exact") else "-", label=name)
+        ax.set(xlabel="t [s]", ylabel=f"energy [{ds[energy[0]].attrs.get('units', '')}]", title="kinetic energy")
+        ax.legend(fontsize="small")
+    if rates:
+        i += 1
+        ax = fig.add_subplot(1, panels, i)
+        for name in rates:
+            ax.plot(t, ds[name].values, "--" if name.endswith("_exact") else "-", label=name)
+        ax.set(xlabel="t [s]", ylabel=f"rate [{ds[rates[0]].attrs.get('units', '')}]", title="energy rates")
+        ax.legend(fontsize="small")
+    if frames:
+        i += 1
+        k = frames[-1]
+        if field in ("rho", "p") and field not in ds:
+            fail(f"--field {field}: the run did not record it")
+        values, label = _field_values(ds, k, field)
+        x = ds["x"].values[k]
+        dim = x.shape[1]
+        if dim == 3:
+            ax = fig.add_subplot(1, panels, i, projection="3d")
+            sc = ax.scatter(x[:, 0], x[:, 1], x[:, 2], c=values, s=4, cmap="viridis")
+            ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
+        else:
+            ax = fig.add_subplot(1, panels, i)
+            y = x[:, 1] if dim == 2 else np.zeros(len(x))
+            size = max(1.0, min(30.0, 6e4 / max(len(x), 1) ** 1.0))
+            sc = ax.scatter(x[:, 0], y, c=values, s=size, cmap="viridis", linewidths=0)
+            ax.set(xlabel="x [m]", ylabel="y [m]" if dim == 2 else "")
+            ax.set_aspect("equal" if dim == 2 else "auto")
+        fig.colorbar(sc, ax=ax, label=label, shrink=0.85)
+        ax.set_title(f"particles at t = {t[k]:.4g} s")
+    else:
+        err.print(f"{run}: no particle snapshots (output.snapshots: false): energy histories only")
+    fig.suptitle(f"{ds.attrs.get('title', run.name)} ({ds.attrs.get('status', '?')})")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(out, dpi=130)
+    except OSError as exc:
+        fail(f"--out {out}: cannot be written ({exc.strerror or exc})")
+    finally:
+        plt.close(fig)
+    print(out)
+
+
+# ---------------------------------------------------------------------------------------------
+# schema
+
+_CHOICES = {  # where case files name a plugin: (JSON-pointer-ish path in the schema, kind, list item?)
+    ("properties", "scene"): "scene",
+    ("$defs", "Discretization", "properties", "kernel"): "kernel",
+    ("$defs", "Physics", "properties", "viscous"): "viscous",
+    ("$defs", "Physics", "properties", "forces", "items"): "force",
+    ("$defs", "Time", "properties", "integrator"): "integrator",
+    ("$defs", "Output", "properties", "diagnostics", "items"): "diagnostic",
+}
+
+
+def _plugin_choice_schema(kind: str, defs: dict) -> dict:
+    """A plugin named as in YAML: a plain name, or a mapping {name: ..., option: value, ...} whose
+    options are those of the named plugin (its own options model)."""
+    from . import registry
+
+    names = registry.names(kind)
+    forms = []
+    for name in names:
+        plugin = registry.get(kind, name)
+        props: dict = {"name": {"const": name}}
+        options = getattr(plugin, "options", None)
+        if options is not None:
+            sub = options.model_json_schema()
+            defs.update(sub.pop("$defs", {}))
+            props.update(sub.get("properties", {}))
+            # the explicit form {name: ..., options: {...}} is accepted too
+            props["options"] = {"type": "object", "properties": dict(sub.get("properties", {})),
+                                "additionalProperties": False}
+        info = registry.info(kind, name)
+        reference = getattr(plugin, "reference", "")
+        forms.append({"type": "object", "title": name, "properties": props, "required": ["name"],
+                      "additionalProperties": False,
+                      "description": f"{kind} '{name}' ({info.distribution} {info.version})"
+                                     + (f": {reference}" if reference else "")})
+    return {"anyOf": [{"type": "string", "enum": names, "description": f"an installed {kind} plugin"}, *forms]}
+
+
+def case_schema() -> dict:
+    """JSON Schema of case files: ``Case.model_json_schema()`` with each plugin choice written as
+    YAML allows (a name, or a mapping of the name and that plugin's options), the installed
+    plugins listed."""
+    from .config import Case
+
+    schema = Case.model_json_schema()
+    schema["title"] = "sphflow case"
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    defs = schema.setdefault("$defs", {})
+    for path, kind in _CHOICES.items():
+        node = schema
+        for key in path[:-1]:
+            node = node[key]
+        old = node.get(path[-1], {})
+        choice = _plugin_choice_schema(kind, defs)
+        default = old.get("default")
+        if isinstance(default, dict) and "name" in default:
+            choice["default"] = default["name"] if not default.get("options") else {"name": default["name"], **default["options"]}
+        if "anyOf" in old and {"type": "null"} in old["anyOf"]:  # physics.viscous: null for an inviscid run
+            choice["anyOf"].append({"type": "null"})
+        for key in ("description", "title"):
+            if key in old:
+                choice[key] = old[key]
+        node[path[-1]] = choice
+    defs.pop("PluginChoice", None)
+    return schema
+
+
+def schema():
+    """Print the JSON Schema of case files, for editor completion and checking.
+
+    e.g. sphflow schema > case.schema.json, then '# yaml-language-server: $schema=case.schema.json'
+    as the first line of a case file."""
+    print(json.dumps(case_schema(), indent=2))

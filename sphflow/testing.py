@@ -1,0 +1,542 @@
+"""Conformance kit: the checks a plugin author runs from pytest on a viscous operator or a kernel.
+
+    from sphflow.testing import check_operator, check_kernel
+
+    def test_my_operator():
+        check_operator("my_operator")                   # a registered name
+        check_operator("mypkg.viscous:OPERATOR")        # or its "module:attribute" target
+        check_operator(OPERATOR, options={"eps": 0.0})  # or the object (its target is found)
+
+Each ``check_*`` raises :class:`AssertionError` naming every property that broke (``"interior
+consistency (3D): ..."``); ``operator_checks`` / ``kernel_checks`` return the individual
+:class:`Check` results, and :func:`conformance_report` runs the kit on every installed kernel and
+operator (``python -m sphflow.testing`` prints it as a table).
+
+Operators are evaluated through the real generated pair loop (:func:`sphflow.rhs.evaluate`), so a
+check also proves the operator compiles into it; the pair function itself is called directly for
+the pair-symmetry checks. What is checked (PHYSICS.md 1, docs/plugins.md):
+
+``numba pair``
+    ``pair`` is a numba function compiled with ``cache=True`` (else the generated loop cannot call
+    it, or recompiles it in every process).
+``interior consistency`` (per dimension)
+    On a cubic lattice (spacing dx, h = 3 dx, uniform density rho0 = 2.5) the operator applied to
+    three random quadratic fields u_a = Q_a,kl x_k x_l / 2 + B_ak x_k gives, at the central particle,
+    the declared limit a mu lap u + b mu grad div u. For a quadratic field the Taylor expansion is
+    exact and the odd lattice moments cancel, so the only errors are the lattice (quadrature) error
+    of the second moments, below 1e-3 at h/dx = 3 for the Gaussian (tests/test_operators.py), the
+    operator's own regularisation (the eps h^2 of the built-ins, eps = 0.01, shifts MG and Morris by
+    0.7-1.0 %, measured) and, for a second-derivative operator (Takeda), the kernel's slope at its
+    cut-off (the Gaussian's W'(3h) != 0 puts 1.0 % in 2D, 2.3 % in 3D into the continuous limit
+    itself). The default tolerance, 5 % of max |a mu lap u + b mu grad div u|, passes these with
+    room and fails every error of a sign, of a factor (K for the wrong dimension: 20 %) or a
+    missing term.
+    The measured (a, b) is in the message. An operator declares its limit as ``interior_limit = (a,
+    b)``, or as a function ``interior_limit(ctx, opts) -> (a, b) | None`` when it depends on the
+    options or the dimension; ``None`` (a nonlinear operator) skips the check, and says so.
+``linear momentum`` / ``angular momentum`` (per dimension, as declared in ``conserves``)
+    On a disordered cloud (jittered lattice, random velocities, densities within 10 %, masses within
+    20 %) the viscous forces m_i a_i sum to zero, and exert no net torque, to round-off (1e-12 of
+    sum |F|). An undeclared property is not asserted (the result says "not declared").
+``pair symmetry`` / ``central pair force`` (per dimension)
+    Called directly on random pairs: the force of j on i is minus that of i on j (where linear
+    momentum is declared) and lies along r_ij (where angular momentum is declared), to 1e-12.
+``finite results`` (per dimension)
+    Coincident particles, particles 1e-6 h apart, a pair moving together and an isolated particle
+    give finite accelerations; the coincident, co-moving and isolated ones exactly zero.
+
+A kernel (per declared dimension): ``normalisation`` (int W dV = 1, by quadrature, to 1e-8),
+``gradient moment`` (int s W' dV = -n, the identity behind every interior limit; it needs W = 0 at
+the support), ``support`` (w, dw, d2w, dwq are 0 from the support on and finite at q = 0),
+``gradient`` (dw and d2w against central differences of w and dw, step 1e-5, to 1e-6 of their
+largest value; truncation and round-off are ~1e-10), ``dwq consistency`` (dwq(q^2) = dw(q)/q to
+1e-10), ``positivity`` (w > 0 inside the support, where the kernel declares ``positive``).
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import sys
+from dataclasses import dataclass
+from typing import Any, Iterable, Mapping
+
+import numpy as np
+
+from . import registry
+from .plugin import Kernel, OperatorContext, ViscousOperator
+
+__all__ = [
+    "Check",
+    "check_operator",
+    "check_kernel",
+    "operator_checks",
+    "kernel_checks",
+    "conformance_report",
+    "format_report",
+    "declared_limit",
+    "resolve",
+]
+
+RTOL_INTERIOR = 0.05
+H_OVER_DX_INTERIOR = 3.0
+ROUNDOFF = 1e-12
+MU, RHO0, C0, DX = 0.7, 2.5, 3.0, 0.1
+SPHERE = {1: 2.0, 2: 2.0 * math.pi, 3: 4.0 * math.pi}  # measure of the unit sphere S^(n-1)
+
+
+@dataclass(frozen=True)
+class Check:
+    """One property of one plugin in one dimension: ``status`` is "pass", "fail" or "skip"."""
+
+    plugin: str
+    kind: str
+    name: str
+    dim: int | None
+    status: str
+    detail: str = ""
+    value: float | None = None  # the measured quantity the tolerance applies to, where there is one
+
+    @property
+    def failed(self) -> bool:
+        return self.status == "fail"
+
+    def __str__(self) -> str:
+        where = f" ({self.dim}D)" if self.dim else ""
+        return f"{self.name}{where}: {self.status}" + (f": {self.detail}" if self.detail else "")
+
+
+# ---------------------------------------------------------------------------------------------
+# resolving a plugin given by name, target or object
+
+
+def _import_target(target: str):
+    module, sep, attr = target.partition(":")
+    if not sep or not module or not attr:
+        raise ValueError(f"{target!r}: a target is 'module:attribute'")
+    return getattr(importlib.import_module(module), attr)
+
+
+def _find_target(obj, fn) -> str | None:
+    """'module:attribute' under which ``obj`` is importable: the module of its numba function."""
+    module = sys.modules.get(getattr(fn, "__module__", "") or "")
+    for attr, value in vars(module).items() if module else ():
+        if value is obj:
+            return f"{module.__name__}:{attr}"
+    return None
+
+
+def resolve(kind: str, ref, target: str | None = None) -> tuple[Any, str | None, str]:
+    """(plugin object, "module:attribute" target or None, label) of a registered name, a target
+    string or a plugin object (whose target is found in its function's module, or given)."""
+    if isinstance(ref, str):
+        if ":" in ref:
+            return _import_target(ref), ref, ref
+        return registry.get(kind, ref), registry.info(kind, ref).target, ref
+    fn = getattr(ref, "pair", None) or getattr(ref, "w", None)
+    target = target or _find_target(ref, fn)
+    return ref, target, getattr(ref, "name", None) or target or repr(ref)
+
+
+def _evaluate(x, v, rho, m, dim, h, kernel_target, op_target, opts, mu=MU, rho0=RHO0, c0=C0):
+    from .rhs import Physics, evaluate
+
+    return evaluate(x, v, rho, m, Physics(dim=dim, h=h, rho0=rho0, c0=c0, mu=mu), kernel_target, op_target, opts)
+
+
+def declared_limit(op: ViscousOperator, ctx: OperatorContext, opts) -> tuple[float, float] | None:
+    """The (a, b) of <div V> -> a mu lap u + b mu grad div u the operator declares for ``ctx`` and
+    ``opts``: ``interior_limit`` as a pair, or the pair its function returns (None: no limit)."""
+    lim = op.interior_limit
+    if callable(lim):
+        lim = lim(ctx, opts)
+    return None if lim is None else (float(lim[0]), float(lim[1]))
+
+
+def _options(op: ViscousOperator, options):
+    if options is None:
+        return op.options()
+    if isinstance(options, Mapping):
+        return op.options(**options)
+    return options
+
+
+# ---------------------------------------------------------------------------------------------
+# particle sets
+
+
+def _lattice(n_side: int, dim: int, dx: float = DX) -> np.ndarray:
+    g = (np.arange(n_side) - (n_side - 1) / 2) * dx
+    return np.stack(np.meshgrid(*([g] * dim), indexing="ij"), -1).reshape(-1, dim)
+
+
+def _quadratic_field(dim: int, seed: int):
+    rng = np.random.default_rng(seed)
+    Q = rng.normal(size=(dim, dim, dim))
+    Q = 0.5 * (Q + Q.transpose(0, 2, 1))
+    B = rng.normal(size=(dim, dim))
+    return Q, (lambda x: 0.5 * np.einsum("akl,nk,nl->na", Q, x, x) + x @ B.T)
+
+
+def _disordered_cloud(dim: int, n_side: int = 8, seed: int = 3):
+    rng = np.random.default_rng(seed)
+    x = _lattice(n_side, dim) + rng.uniform(-0.3, 0.3, (n_side**dim, dim)) * DX
+    v = rng.normal(size=x.shape)
+    rho = RHO0 * rng.uniform(0.9, 1.1, len(x))
+    m = rho * DX**dim * rng.uniform(0.8, 1.2, len(x))
+    return x, v, rho, m
+
+
+# ---------------------------------------------------------------------------------------------
+# operator checks
+
+
+def _check_numba(label: str, op) -> Check:
+    pair = op.pair
+    if not hasattr(pair, "py_func"):
+        return Check(label, "viscous", "numba pair", None, "fail",
+                     "pair is not a numba function: decorate it with @njit(cache=True)")
+    cache = getattr(pair, "_cache", None)
+    if cache is not None and type(cache).__name__ == "NullCache":
+        return Check(label, "viscous", "numba pair", None, "fail",
+                     "pair is jitted without cache=True: every new process recompiles the loop")
+    return Check(label, "viscous", "numba pair", None, "pass")
+
+
+def _interior(label, op, kt, ot, opts, dim, h_over_dx, rtol, kernel) -> Check:
+    h = h_over_dx * DX
+    ctx = OperatorContext(dim=dim, h=h, mu=MU, rho0=RHO0, c0=C0)
+    limit = declared_limit(op, ctx, opts)
+    name = "interior consistency"
+    if limit is None:
+        return Check(label, "viscous", name, dim, "skip", "the operator declares no interior limit for these options")
+    a, b = limit
+    radius = kernel.support * h
+    x = _lattice(2 * int(math.ceil(radius / DX)) + 1, dim)
+    x = x[(x**2).sum(axis=1) <= (radius + 0.5 * DX) ** 2]  # the centre and every neighbour of it
+    centre = int(np.argmin((x**2).sum(axis=1)))
+    rho, m = np.full(len(x), RHO0), np.full(len(x), RHO0 * DX**dim)
+    got, lap, gdiv = [], [], []
+    for seed in (1, 2, 3):
+        Q, u = _quadratic_field(dim, seed)
+        r = _evaluate(x, u(x), rho, m, dim, h, kt, ot, opts)
+        got.append(RHO0 * r.acc_viscous[centre])
+        lap.append(np.einsum("akk->a", Q))
+        gdiv.append(np.einsum("kkb->b", Q))
+    got, lap, gdiv = (np.concatenate(z) for z in (got, lap, gdiv))
+    if not np.isfinite(got).all():
+        return Check(label, "viscous", name, dim, "fail", "non-finite <div V> on a smooth field")
+    expected = MU * (a * lap + b * gdiv)
+    scale = np.abs(expected).max() or MU * np.abs(lap).max()
+    err = float(np.abs(got - expected).max() / scale)
+    if dim > 1:
+        (ma, mb), *_ = np.linalg.lstsq(np.column_stack([lap, gdiv]), got / MU, rcond=None)
+        measured = f"measured (a, b) = ({ma:.4g}, {mb:.4g})"
+    else:
+        measured = f"measured a + b = {float(np.dot(lap, got / MU) / np.dot(lap, lap)):.4g} (1D: lap = grad div)"
+    detail = (f"<div V> vs a mu lap u + b mu grad div u with declared (a, b) = ({a:.4g}, {b:.4g}) at h/dx = "
+              f"{h_over_dx:g}: relative error {err:.2e} (tolerance {rtol:g}); {measured}")
+    return Check(label, "viscous", name, dim, "pass" if err <= rtol else "fail", detail, err)
+
+
+def _torque(x, f):
+    if x.shape[1] == 2:
+        return x[:, 0] * f[:, 1] - x[:, 1] * f[:, 0]
+    return np.cross(x, f)
+
+
+def _conservation(label, op, kt, ot, opts, dim, kernel) -> list[Check]:
+    x, v, rho, m = _disordered_cloud(dim)
+    r = _evaluate(x, v, rho, m, dim, kernel.default_h_over_dx * DX, kt, ot, opts)
+    force = m[:, None] * r.acc_viscous
+    out = []
+    if not np.isfinite(force).all():
+        for prop in ("linear momentum", "angular momentum"):
+            out.append(Check(label, "viscous", prop, dim, "fail", "non-finite forces on a disordered cloud"))
+        return out
+    scale = np.abs(force).sum()
+    net = float(np.abs(force.sum(axis=0)).max() / scale) if scale else 0.0
+    results = {"linear momentum": net}
+    if dim >= 2:
+        torque = _torque(x, force)
+        tscale = np.abs(torque).sum()
+        results["angular momentum"] = float(np.abs(np.atleast_1d(torque.sum(axis=0))).max() / tscale) if tscale else 0.0
+    for prop, value in results.items():
+        key = prop.replace(" ", "_")
+        what = "net force / sum |F|" if prop == "linear momentum" else "net torque / sum |x x F|"
+        if key not in op.conserves:
+            out.append(Check(label, "viscous", prop, dim, "skip", f"not declared ({what} = {value:.1e})"))
+        else:
+            ok = value <= ROUNDOFF
+            out.append(Check(label, "viscous", prop, dim, "pass" if ok else "fail",
+                             f"{what} = {value:.1e} on a disordered cloud (round-off tolerance {ROUNDOFF:g})", value))
+    return out
+
+
+def _pair_forces(op, kernel, opts, dim, n=60, seed=5):
+    """(F_ij, F_ji, r_ij) for random pairs, by calling ``pair`` directly as the loop does."""
+    rng = np.random.default_rng(seed)
+    h = kernel.default_h_over_dx * DX
+    ctx = OperatorContext(dim=dim, h=h, mu=MU, rho0=RHO0, c0=C0)
+    prm = np.ascontiguousarray(op.parameters(ctx, opts), dtype=np.float64)
+    scale = h ** -(dim + 2)
+    rows = []
+    for _ in range(n):
+        e = rng.normal(size=dim)
+        rij = e / np.linalg.norm(e) * rng.uniform(0.05, 0.95) * kernel.support * h
+        uij = rng.normal(size=dim)
+        rho_i, rho_j = RHO0 * rng.uniform(0.8, 1.2, 2)
+        vol_i, vol_j = DX**dim * rng.uniform(0.7, 1.3, 2)
+        r2 = float(rij @ rij)
+        fr = kernel.dwq(r2 / h**2, dim) * scale
+        d2w = kernel.d2w(math.sqrt(r2) / h, dim) * scale if op.uses_d2w else 0.0
+        rdotu, u2 = float(rij @ uij), float(uij @ uij)
+        a_ij, b_ij = op.pair(r2, rdotu, u2, fr, d2w, h, rho_i, rho_j, vol_j, prm)
+        a_ji, b_ji = op.pair(r2, rdotu, u2, fr, d2w, h, rho_j, rho_i, vol_i, prm)
+        rows.append((vol_i * (a_ij * rij + b_ij * uij), vol_j * (-a_ji * rij - b_ji * uij), rij))
+    return rows
+
+
+def _pair_checks(label, op, kernel, opts, dim) -> list[Check]:
+    rows = _pair_forces(op, kernel, opts, dim)
+    anti = max(np.abs(f + g).max() / max(np.abs(f).max() + np.abs(g).max(), 1e-300) for f, g, _ in rows)
+    central = max(np.linalg.norm(f - (f @ r) / (r @ r) * r) / max(np.linalg.norm(f), 1e-300) for f, _, r in rows)
+    out = []
+    for prop, key, value, what in (
+        ("pair symmetry", "linear_momentum", anti, "|F_ij + F_ji| / (|F_ij| + |F_ji|)"),
+        ("central pair force", "angular_momentum", central, "|F_ij across r_ij| / |F_ij|"),
+    ):
+        if key not in op.conserves:
+            out.append(Check(label, "viscous", prop, dim, "skip", f"{key.replace('_', ' ')} not declared ({what} = {value:.1e})"))
+        elif not np.isfinite(value):
+            out.append(Check(label, "viscous", prop, dim, "fail", "non-finite pair force"))
+        else:
+            out.append(Check(label, "viscous", prop, dim, "pass" if value <= ROUNDOFF else "fail",
+                             f"max {what} = {value:.1e} over random pairs (tolerance {ROUNDOFF:g})", float(value)))
+    return out
+
+
+def _finite(label, op, kt, ot, opts, dim, kernel) -> Check:
+    h = kernel.default_h_over_dx * DX
+    far = 10.0 * kernel.support * h
+    e = np.zeros(dim)
+    e[0] = 1.0
+    groups = [  # (name, positions, velocities) of groups far apart from each other
+        ("coincident", [0.0 * e, 0.0 * e], [e, -e]),
+        ("nearly coincident", [0.0 * e, 1e-6 * h * e], [e, -0.5 * e]),
+        ("moving together", [0.0 * e, 0.5 * h * e], [0.3 * e, 0.3 * e]),
+        ("isolated", [0.0 * e], [e]),
+    ]
+    x = np.array([p + k * far * e for k, (_, ps, _) in enumerate(groups) for p in ps])
+    v = np.array([u for _, _, us in groups for u in us])
+    rows, start = {}, 0
+    for name, ps, _ in groups:
+        rows[name], start = list(range(start, start + len(ps))), start + len(ps)
+    n = len(x)
+    r = _evaluate(x, v, np.full(n, RHO0), np.full(n, RHO0 * DX**dim), dim, h, kt, ot, opts)
+    a = r.acc_viscous
+    problems = []
+    bad = [name for name, idx in rows.items() if not np.isfinite(a[idx]).all()]
+    if bad:
+        problems.append(f"non-finite acceleration of the {', '.join(bad)} particles")
+    for name in ("coincident", "moving together", "isolated"):
+        idx = rows[name]
+        if name not in bad and np.abs(a[idx]).max() != 0.0:
+            problems.append(f"{name} particles get a non-zero force ({np.abs(a[idx]).max():.3g})")
+    if problems:
+        return Check(label, "viscous", "finite results", dim, "fail", "; ".join(problems))
+    return Check(label, "viscous", "finite results", dim, "pass",
+                 "coincident, 1e-6 h apart, co-moving and isolated particles: finite, zero where expected")
+
+
+def operator_checks(operator, *, options=None, kernel="gaussian", dims: Iterable[int] = (2, 3),
+                    target: str | None = None, h_over_dx: float = H_OVER_DX_INTERIOR,
+                    rtol: float = RTOL_INTERIOR) -> list[Check]:
+    """Every check of an operator (a registered name, a "module:attribute" target or the object;
+    ``target`` when the object cannot be found in its function's module), with ``options`` (a
+    mapping or the options model; default the operator's defaults), through the pair loop with
+    ``kernel`` (a name or target)."""
+    op, ot, label = resolve("viscous", operator, target)
+    if not isinstance(op, ViscousOperator):
+        return [Check(label, "viscous", "plugin object", None, "fail", f"{type(op).__name__} is not a ViscousOperator")]
+    opts = _options(op, options)
+    k, kt, _ = resolve("kernel", kernel)
+    checks = [_check_numba(label, op)]
+    if checks[0].failed:
+        return checks
+    if ot is None:
+        return checks + [Check(label, "viscous", "import target", None, "fail",
+                               "cannot find the module attribute holding this operator; pass target='module:attribute'")]
+    for dim in dims:
+        for names, run in (
+            (["interior consistency"], lambda: _interior(label, op, kt, ot, opts, dim, h_over_dx, rtol, k)),
+            (["linear momentum", "angular momentum"], lambda: _conservation(label, op, kt, ot, opts, dim, k)),
+            (["pair symmetry", "central pair force"], lambda: _pair_checks(label, op, k, opts, dim)),
+            (["finite results"], lambda: _finite(label, op, kt, ot, opts, dim, k)),
+        ):
+            try:
+                result = run()
+            except Exception as exc:  # an operator that raises fails the properties it was asked for
+                why = f"raised {type(exc).__name__}: {exc}".strip()
+                result = [Check(label, "viscous", name, dim, "fail", why) for name in names]
+            checks.extend(result if isinstance(result, list) else [result])
+    return checks
+
+
+# ---------------------------------------------------------------------------------------------
+# kernel checks
+
+
+def _radial_integral(f, kernel: Kernel, dim: int) -> float:
+    from scipy.integrate import quad
+
+    points = [q for q in range(1, int(math.ceil(kernel.support))) if q < kernel.support]
+    return SPHERE[dim] * quad(lambda q: f(q) * q ** (dim - 1), 0.0, kernel.support, points=points or None,
+                              epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+
+
+def kernel_checks(kernel, *, dims: Iterable[int] | None = None, target: str | None = None) -> list[Check]:
+    """Every check of a kernel (name, target or object) in each of its declared dimensions."""
+    k, _, label = resolve("kernel", kernel, target)
+    if not isinstance(k, Kernel):
+        return [Check(label, "kernel", "plugin object", None, "fail", f"{type(k).__name__} is not a Kernel")]
+    out = []
+    s = k.support
+    for dim in dims or k.dims:
+        def add(name, ok, detail):
+            out.append(Check(label, "kernel", name, dim, "pass" if ok else "fail", detail))
+
+        norm = _radial_integral(lambda q: k.w(q, dim), k, dim)
+        add("normalisation", abs(norm - 1.0) <= 1e-8, f"int W dV = {norm:.10g} (expected 1, tolerance 1e-8)")
+        moment = _radial_integral(lambda q: q * k.dw(q, dim), k, dim)
+        add("gradient moment", abs(moment + dim) <= 1e-8,
+            f"int s W'(s) dV = {moment:.10g} (expected {-dim}, tolerance 1e-8; needs W = 0 at the support)")
+
+        outside = [(q, f) for q in (s, s * (1 + 1e-12), 1.5 * s, 10.0 * s)
+                   for f, val in (("w", k.w(q, dim)), ("dw", k.dw(q, dim)), ("d2w", k.d2w(q, dim)),
+                                  ("dwq", k.dwq(q * q, dim))) if val != 0.0]
+        origin = [f for f, val in (("w", k.w(0.0, dim)), ("dw", k.dw(0.0, dim)), ("d2w", k.d2w(0.0, dim)),
+                                   ("dwq", k.dwq(0.0, dim))) if not math.isfinite(val)]
+        detail = "zero from q = support on, finite at q = 0"
+        if outside:
+            detail = "non-zero at or beyond the support: " + ", ".join(f"{f}({q:g})" for q, f in outside[:4])
+        if origin:
+            detail += "; non-finite at q = 0: " + ", ".join(origin)
+        add("support", not outside and not origin, detail)
+
+        step = 1e-5
+        qs = np.linspace(0.0137, s - 0.0137, 97)
+        qs = qs[np.abs(qs - np.round(qs)) > 2 * step]  # off the knots of piecewise kernels
+        dw = np.array([k.dw(q, dim) for q in qs])
+        d2w = np.array([k.d2w(q, dim) for q in qs])
+        fd1 = np.array([(k.w(q + step, dim) - k.w(q - step, dim)) / (2 * step) for q in qs])
+        fd2 = np.array([(k.dw(q + step, dim) - k.dw(q - step, dim)) / (2 * step) for q in qs])
+        e1 = float(np.abs(dw - fd1).max() / max(np.abs(fd1).max(), 1e-300))
+        e2 = float(np.abs(d2w - fd2).max() / max(np.abs(fd2).max(), 1e-300))
+        worst1, worst2 = float(qs[np.argmax(np.abs(dw - fd1))]), float(qs[np.argmax(np.abs(d2w - fd2))])
+        add("gradient", e1 <= 1e-6 and e2 <= 1e-6,
+            f"dw vs finite differences of w: {e1:.1e} (worst at q = {worst1:.3g}); d2w vs those of dw: {e2:.1e} "
+            f"(worst at q = {worst2:.3g}); tolerance 1e-6 of the largest value")
+
+        qq = np.linspace(1e-3, 1.2 * s, 301)
+        ref = np.array([k.dw(q, dim) / q for q in qq])
+        got = np.array([k.dwq(q * q, dim) for q in qq])
+        e3 = float(np.abs(got - ref).max() / np.abs(ref).max())
+        add("dwq consistency", e3 <= 1e-10, f"dwq(q^2) vs dw(q)/q: {e3:.1e} (tolerance 1e-10)")
+
+        if k.positive:
+            inside = np.linspace(0.0, s * (1 - 1e-6), 400)
+            w = np.array([k.w(q, dim) for q in inside])
+            add("positivity", bool((w > 0).all()),
+                "w > 0 inside the support" if (w > 0).all()
+                else f"declared positive, but w = {w.min():.3g} at q = {inside[np.argmin(w)]:.3g}")
+        else:
+            out.append(Check(label, "kernel", "positivity", dim, "skip", "not declared"))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# asserting and reporting
+
+
+def _raise_failures(kind: str, label: str, checks: list[Check]) -> None:
+    failed = [c for c in checks if c.failed]
+    if failed:
+        raise AssertionError(f"{kind} '{label}' fails {len(failed)} conformance check(s):\n"
+                             + "\n".join(f"  {c}" for c in failed))
+
+
+def check_operator(operator, **kwargs) -> list[Check]:
+    """Run :func:`operator_checks`; raise AssertionError naming each property that broke."""
+    checks = operator_checks(operator, **kwargs)
+    _raise_failures("viscous operator", checks[0].plugin, checks)
+    return checks
+
+
+def check_kernel(kernel, **kwargs) -> list[Check]:
+    """Run :func:`kernel_checks`; raise AssertionError naming each property that broke."""
+    checks = kernel_checks(kernel, **kwargs)
+    _raise_failures("kernel", checks[0].plugin, checks)
+    return checks
+
+
+def _summary(checks: list[Check]) -> dict[str, str]:
+    """One verdict per property over the dimensions: 'fail' wins, then 'pass', then 'skip'."""
+    out: dict[str, str] = {}
+    for name in dict.fromkeys(c.name for c in checks):
+        group = [c for c in checks if c.name == name]
+        dims = "/".join(f"{c.dim}D" for c in group if c.dim)
+        failed = [c for c in group if c.failed]
+        if failed:
+            out[name] = "fail: " + "; ".join(str(c) for c in failed)
+        elif any(c.status == "pass" for c in group):
+            values = [c.value for c in group if c.status == "pass" and c.value is not None]
+            worst = f", worst {max(values):.1e}" if values else ""
+            out[name] = f"pass ({dims}{worst})" if dims else "pass"
+        else:
+            out[name] = "skip: " + group[0].detail
+    return out
+
+
+def conformance_report(operators: Iterable | None = None, kernels: Iterable | None = None,
+                       dims: Iterable[int] = (2, 3)) -> dict[str, dict[str, str]]:
+    """{"viscous:<name>" or "kernel:<name>": {property: "pass (2D/3D, worst 1e-17)" | "fail: ..." |
+    "skip: ..."}} for the given plugins, by default every installed operator and kernel. An
+    operator may be given as (ref, options) to check it with other options than its defaults."""
+    report = {}
+    for item in (registry.names("viscous") if operators is None else operators):
+        ref, options = item if isinstance(item, tuple) else (item, None)
+        checks = operator_checks(ref, options=options, dims=dims)
+        suffix = "{" + ", ".join(f"{k}={v}" for k, v in dict(options).items()) + "}" if options else ""
+        report[f"viscous:{checks[0].plugin}{suffix}"] = _summary(checks)
+    for ref in (registry.names("kernel") if kernels is None else kernels):
+        checks = kernel_checks(ref)
+        report[f"kernel:{checks[0].plugin}"] = _summary(checks)
+    return report
+
+
+def format_report(report: dict[str, dict[str, str]]) -> str:
+    """The report as a markdown table, one row per plugin and property."""
+    lines = ["| plugin | property | result |", "|---|---|---|"]
+    for plugin, props in report.items():
+        for prop, verdict in props.items():
+            lines.append(f"| {plugin} | {prop} | {verdict.replace('|', chr(92) + '|')} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    """``python -m sphflow.testing``: the report on every installed plugin (also the artificial
+    viscosity without its switch and Espanol-Revenga at lambda = +-mu, where their limits are checked)."""
+    extra = []
+    installed = registry.names("viscous")
+    if "artificial" in installed:
+        extra.append(("artificial", {"switch": False}))
+    if "espanol_revenga" in installed:
+        extra += [("espanol_revenga", {"lambda_over_mu": 1.0}), ("espanol_revenga", {"lambda_over_mu": -1.0})]
+    report = conformance_report(operators=installed + extra)
+    print(format_report(report))
+    failed = [p for p, props in report.items() if any(v.startswith("fail") for v in props.values())]
+    raise SystemExit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,121 @@
+"""sphflow export / plot / schema (sphflow/cli_outputs.py), through a local typer app so the tests
+do not depend on how sphflow.cli registers them; tiny runs made in-process."""
+import json
+import re
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+import typer
+import xarray as xr
+import yaml
+from typer.testing import CliRunner
+
+from sphflow import cli_outputs, registry
+from sphflow.config import load_case
+from sphflow.runs import run_case
+
+ROOT = Path(__file__).resolve().parents[1]
+app = typer.Typer()
+for command in (cli_outputs.export, cli_outputs.plot, cli_outputs.schema):
+    app.command()(command)
+
+
+def invoke(*args):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """(with snapshots, without) of the stretching square at L/dx = 8 to t = 0.02."""
+    out = {}
+    for snapshots in (True, False):
+        folder = tmp_path_factory.mktemp(f"snapshots_{snapshots}")
+        case = load_case(ROOT / "cases" / "stretch.yaml", {
+            "discretization.resolution": 8, "time.t_end": 0.02, "output.every": 0.01, "output.snapshots": snapshots})
+        out[snapshots] = run_case(case, folder).path
+    return out
+
+
+def bad(result, *words):
+    assert result.exit_code == 2, (result.exit_code, result.output)
+    message = " ".join(result.stderr.split())
+    assert "Traceback" not in result.output and message.startswith("error:"), message
+    for w in words:
+        assert w in message, message
+    return message
+
+
+def appended_points(vtu: Path) -> np.ndarray:
+    """The first appended array of a pyevtk .vtu (raw encoding, UInt64 header): the points (n, 3)."""
+    data = vtu.read_bytes()
+    start = data.index(b'<AppendedData encoding="raw">')
+    start = data.index(b"_", start) + 1
+    (nbytes,) = struct.unpack("<Q", data[start:start + 8])
+    return np.frombuffer(data[start + 8:start + 8 + nbytes], dtype="<f8").reshape(-1, 3)
+
+
+def test_export_writes_a_pvd_time_series_of_the_snapshots(runs, tmp_path):
+    res = invoke("export", runs[True], "--vtk", tmp_path / "vtk")
+    assert res.exit_code == 0, res.output
+    pvd = Path(res.stdout.strip().splitlines()[-1])
+    assert pvd == tmp_path / "vtk" / "stretch.pvd"
+    entries = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())
+    with xr.open_dataset(runs[True]) as ds:
+        assert [float(t) for t, _ in entries] == pytest.approx(ds.time.values.tolist())
+        for k, (_, name) in enumerate(entries):
+            vtu = pvd.parent / name
+            head = vtu.read_bytes()[:4000].decode("latin-1")
+            assert f'NumberOfPoints="{ds.sizes["particle"]}"' in head
+            for field in ("velocity", "speed", "rho", "p"):
+                assert f'Name="{field}"' in head
+            points = appended_points(vtu)
+            np.testing.assert_array_equal(points[:, :2], ds.x.values[k])
+            assert (points[:, 2] == 0).all()
+
+
+def test_export_refuses_a_run_without_snapshots_and_missing_files(runs, tmp_path):
+    bad(invoke("export", runs[False], "--vtk", tmp_path / "v"), "kept no particle snapshots", "output.snapshots: true")
+    assert not (tmp_path / "v").exists()
+    bad(invoke("export", tmp_path / "nope.nc", "--vtk", tmp_path / "v"), "no such file")
+    bad(invoke("export", ROOT / "README.md", "--vtk", tmp_path / "v"), "cannot be read as a netCDF run dataset")
+    (tmp_path / "file").write_text("x")
+    bad(invoke("export", runs[True], "--vtk", tmp_path / "file"), "is a file")
+
+
+def test_plot_with_and_without_snapshots(runs, tmp_path):
+    for snapshots, field in ((True, "p"), (False, "speed")):
+        out = tmp_path / f"plot_{snapshots}.png"
+        res = invoke("plot", runs[snapshots], "--out", out, "--field", field)
+        assert res.exit_code == 0, res.output
+        assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert ("energy histories only" in res.stderr) == (not snapshots)
+
+
+def test_plot_bad_input(runs, tmp_path):
+    bad(invoke("plot", runs[True], "--out", tmp_path / "a.xyz"), "unknown image format")
+    bad(invoke("plot", runs[True], "--out", tmp_path), "is a folder")
+    bad(invoke("plot", runs[True], "--out", tmp_path / "a.png", "--field", "vorticity"), "--field vorticity")
+    bad(invoke("plot", runs[True], "--out", tmp_path / "a.png", "--field", "vz"), "2D")
+    bad(invoke("plot", tmp_path / "missing.nc", "--out", tmp_path / "a.png"), "no such file")
+
+
+def test_schema_accepts_the_shipped_cases_and_rejects_mistakes():
+    jsonschema = pytest.importorskip("jsonschema")
+    res = invoke("schema")
+    assert res.exit_code == 0
+    schema = json.loads(res.stdout)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    for path in sorted((ROOT / "cases").glob("*.yaml")):
+        errors = [e.message for e in validator.iter_errors(yaml.safe_load(path.read_text()))]
+        assert not errors, (path.name, errors)
+    case = yaml.safe_load((ROOT / "cases" / "stretch.yaml").read_text())
+    for viscous, ok in (("morris", True), ({"name": "morris", "eps": 0.0}, True), (None, True),
+                        ({"name": "artificial", "alpha": 0.1, "switch": False}, True),
+                        ("moris", False), ({"name": "morris", "epz": 0.1}, False), ({"eps": 0.1}, False)):
+        case["physics"]["viscous"] = viscous
+        assert validator.is_valid(case) == ok, viscous
+    viscous = schema["$defs"]["Physics"]["properties"]["viscous"]
+    assert viscous["anyOf"][0]["enum"] == registry.names("viscous")
