@@ -111,7 +111,10 @@ def validate(case_file: Path = typer.Argument(..., help="case YAML file"), sets:
 @app.command()
 def plugins():
     """List every discovered plugin with its group and distribution."""
-    table = Table("group", "name", "distribution", "target")
+    table = Table()
+    for column in ("group", "name", "distribution"):
+        table.add_column(column, no_wrap=True)
+    table.add_column("target", overflow="fold")  # the long one gives way on a narrow terminal
     for p in registry.all_plugins():
         table.add_row(p.group, p.name, f"{p.distribution} {p.version}", p.target)
     out.print(table)
