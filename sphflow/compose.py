@@ -2,15 +2,72 @@
 
 Cheap (no particles are built), so ``sphflow validate`` can print it. The model names only the
 terms the case asks for: no body-force term without a force, no viscous term for nu = 0.
+
+It also refuses, as bad input, a case that cannot run sensibly: a kernel that does not fit the
+scene's dimension or is too narrow for the lattice, a missing equilibrium force, a scene spacing
+that is not positive, too few particles for any of them to half-fill a kernel support, more
+memory than the machine has, and more than MAX_STEPS time steps to t_end.
 """
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
+
+import numpy as np
 
 from . import registry
 from .config import Case, CaseError
 from .plugin import OperatorContext, SceneContext
+
+# At most this many time steps to t_end. With dt >= t_end / 1e9 at the start, the health check
+# of a collapsing step (dt < 1e-6 dt0, health.py) fires while dt >= 1e-15 t_end, i.e. while
+# t + dt still exceeds t in float64 (its spacing near t_end is 2.2e-16 t_end): the clock
+# always advances, so a run cannot spin in place. 1e9 steps are also more than any run on
+# one machine finishes (at 10 us a step, three hours even for a handful of particles).
+MAX_STEPS = 10**9
+# Frames may be closer than a time step (each step is then shortened to land on them), but not
+# by more than this factor: shortened steps below 1e-6 dt0 would read as a collapsing step.
+MIN_EVERY_OVER_DT = 1e-5
+MAX_PARTICLES = 2**31 - 1  # the neighbour list indexes particles with int32
+# A particle on a flat free surface has half its kernel support filled (kernel sum 0.5). A body
+# in which no particle can do even that, however its particles are arranged, has no interior
+# for SPH sums to approximate: its resolution is refused.
+MIN_KERNEL_SUM = 0.5
+VERLET_SKIN = 0.1  # = neighbors.SKIN (not imported here: it loads numba)
+
+
+def _ball_volume(dim: int) -> float:
+    return math.pi ** (dim / 2) / math.gamma(dim / 2 + 1)
+
+
+def best_kernel_sum(kernel, dim: int, h_over_dx: float, n: int) -> float:
+    """The largest kernel sum sum_j W_ij dx^dim (the Shepard sum, 1 for a filled support) that
+    any particle can have among ``n`` particles on a lattice of spacing dx: the sum over the n
+    lattice points nearest to it (the kernels are radially non-increasing)."""
+    if n <= 0:
+        return 0.0
+    radius = kernel.support * h_over_dx  # in units of dx
+    if n >= _ball_volume(dim) * (radius + 1.0) ** dim:
+        return 1.0  # the n nearest points fill the whole support
+    reach = min(radius, (n / _ball_volume(dim)) ** (1.0 / dim) + 2.0)
+    m = int(math.floor(reach))
+    axis = np.arange(-m, m + 1)
+    grids = np.meshgrid(*([axis] * dim), indexing="ij")
+    r2 = sum(g.astype(np.int64) ** 2 for g in grids).ravel()
+    shells, counts = np.unique(r2, return_counts=True)  # sorted by distance
+    w = getattr(kernel.w, "py_func", kernel.w)  # the plain function: no compilation for a check
+    weights = np.array([w(math.sqrt(float(q2)) / h_over_dx, dim) for q2 in shells]) / h_over_dx**dim
+    taken = np.minimum(counts, np.maximum(n - (np.cumsum(counts) - counts), 0))
+    return float(np.sum(taken * weights))
+
+
+def _physical_memory() -> int | None:
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return None
+
 
 def _bytes_per_particle(dim: int, stages: int) -> int:
     """State, pair-loop buffers and cell coordinates, integrator stages (all 8-byte words)."""
@@ -84,6 +141,20 @@ class Model:
         """Bytes of particle arrays a run holds (neighbour cells excluded: O(cells), small)."""
         return self.n_particles * _bytes_per_particle(self.dim, self.integrator.stages)
 
+    def neighbours_per_particle(self) -> float:
+        """Lattice points within the Verlet radius (kernel radius plus skin): candidates a particle has."""
+        radius = self.kernel.support * self.h * (1.0 + VERLET_SKIN) / self.dx
+        return min(float(self.n_particles), _ball_volume(self.dim) * radius**self.dim)
+
+    def neighbour_list_bytes(self) -> float:
+        """The int32 Verlet list, allocated 1.2 times the candidates (neighbors.py)."""
+        return 4.0 * 1.2 * self.n_particles * self.neighbours_per_particle()
+
+
+def _refuse(case: Case, key: str, message: str) -> CaseError:
+    """A CaseError located like the loader's: 'file:line: key 'a.b': message'."""
+    return CaseError(f"{case.where(key)}key '{key}': {message}")
+
 
 def _check_required_forces(scene, case: Case) -> None:
     """A scene built in equilibrium with a body force runs only with that same force."""
@@ -92,33 +163,96 @@ def _check_required_forces(scene, case: Case) -> None:
     for name, options in required.items():
         if named.get(name) is None or any(named[name].get(k) != v for k, v in options.items()):
             want = ", ".join([f"name: {name}"] + [f"{k}: {v!r}" for k, v in options.items()])
-            raise CaseError(f"physics.forces: scene '{case.scene.name}' is in equilibrium with the body force "
-                            f"{{{want}}}; add it to physics.forces (found {named or 'none'})")
+            raise _refuse(case, "physics.forces", f"scene '{case.scene.name}' is in equilibrium with the body force "
+                                                  f"{{{want}}}; add it to physics.forces (found {named or 'none'})")
+
+
+def _scene_numbers(scene, case: Case) -> tuple[int, float, int]:
+    """(dim, dx, n_particles) from the scene plugin; its own failures become a CaseError."""
+    opts, res, name = case.scene.opts, case.discretization.resolution, case.scene.name
+    try:
+        dim = int(scene.dim(opts))
+        dx = float(scene.spacing(opts, res))
+    except Exception as exc:
+        raise _refuse(case, "scene", f"'{name}' refused these options ({exc.__class__.__name__}: {exc})") from None
+    if not (math.isfinite(dx) and dx > 0):
+        raise _refuse(case, "scene", f"'{name}' with these options and discretization.resolution = {res} gives a "
+                                     f"particle spacing dx = {dx:g}; its sizes must be positive and finite")
+    if float(res) ** dim > MAX_PARTICLES:
+        shape, most = {2: "square", 3: "cube"}.get(dim, "length"), int(MAX_PARTICLES ** (1 / dim))
+        raise _refuse(case, "discretization.resolution",
+                      f"{res}^{dim} particles, a reference {shape} of them, exceed the 2^31 a run can index; "
+                      f"at most {most}")
+    try:
+        n = int(scene.n_particles(opts, res))
+    except Exception as exc:
+        raise _refuse(case, "scene", f"'{name}' cannot count its particles at discretization.resolution = {res} "
+                                     f"({exc.__class__.__name__}: {exc})") from None
+    return dim, dx, n
+
+
+def _min_resolution(scene, case: Case, kernel, dim: int, h_over_dx: float) -> int | None:
+    """The smallest resolution whose particles pass MIN_KERNEL_SUM (None beyond 1e5 particles or 1000)."""
+    for res in range(1, 1001):
+        n = int(scene.n_particles(case.scene.opts, res))
+        if n > 100_000:
+            return None
+        if best_kernel_sum(kernel, dim, h_over_dx, n) >= MIN_KERNEL_SUM:
+            return res
+    return None
+
+
+def _check_size(model: Model, h_over_dx: float) -> None:
+    """Enough particles for the kernel, not more than the machine holds, a bounded number of steps."""
+    case, kernel, n, res = model.case, model.kernel, model.n_particles, model.case.discretization.resolution
+    memory, ram = model.memory_estimate() + model.neighbour_list_bytes(), _physical_memory()
+    if ram is not None and memory > ram:
+        raise _refuse(case, "discretization.resolution",
+                      f"{res} gives {n} particles, which need about {memory / 2**30:.3g} GiB, more than this "
+                      f"machine's {ram / 2**30:.3g} GiB")
+    best = best_kernel_sum(kernel, model.dim, h_over_dx, n)
+    if best < MIN_KERNEL_SUM:
+        low = _min_resolution(model.scene, case, kernel, model.dim, h_over_dx)
+        hint = f"use at least {low}" if low else "raise it or lower discretization.h_over_dx"
+        raise _refuse(case, "discretization.resolution",
+                      f"{res} gives {n} particle{'s' * (n != 1)}, too few for the {kernel.name} kernel at h/dx = "
+                      f"{h_over_dx:.4g}: however they are placed, none fills half of its support (kernel sum at best "
+                      f"{best:.2f}; a particle on a flat free surface has 0.5); {hint}")
+    limits = model.dt_limits(0.0, 0.0)  # the largest steps the run can take: speeds and forces only lower them
+    binding = min(limits, key=limits.get)
+    t_end, every, dt = case.time.t_end, case.output.every, limits[binding]
+    if every < MIN_EVERY_OVER_DT * dt:
+        raise _refuse(case, "output.every", f"{every:g} s is shorter than {MIN_EVERY_OVER_DT:g} of a time step "
+                                            f"(the {binding} limit, {dt:.3g} s); record less often")
+    steps = t_end / min(dt, every)
+    if steps > MAX_STEPS:
+        why = f"the {binding} limit" if dt <= every else "output.every"
+        raise _refuse(case, "time.t_end", f"{t_end:g} s needs at least {steps:.3g} steps of at most "
+                                          f"{min(dt, every):.3g} s ({why}); at most {MAX_STEPS:.0e} steps are allowed")
 
 
 def compose(case: Case) -> Model:
     scene = registry.get("scene", case.scene.name)
     kernel = registry.get("kernel", case.discretization.kernel.name)
-    dim = scene.dim(case.scene.opts)
+    dim, dx, n_particles = _scene_numbers(scene, case)
     if dim not in kernel.dims:
-        raise CaseError(f"discretization.kernel: '{kernel.name}' supports dims {kernel.dims}, the scene is {dim}D")
+        raise _refuse(case, "discretization.kernel",
+                      f"'{kernel.name}' supports dims {kernel.dims}, the scene is {dim}D")
     h_over_dx = case.discretization.h_over_dx or kernel.default_h_over_dx
     if h_over_dx < kernel.min_h_over_dx:
-        raise CaseError(
-            f"discretization.h_over_dx = {h_over_dx:g} is too small for '{kernel.name}' "
-            f"(support {kernel.support:g}h): use at least {kernel.min_h_over_dx:.3g}"
-        )
+        raise _refuse(case, "discretization.h_over_dx",
+                      f"{h_over_dx:g} is too small for '{kernel.name}' (support {kernel.support:g}h): "
+                      f"use at least {kernel.min_h_over_dx:.3g}")
     _check_required_forces(scene, case)
-    dx = scene.spacing(case.scene.opts, case.discretization.resolution)
     diagnostics = [registry.get("diagnostic", d.name) for d in case.output.diagnostics]
     for d in diagnostics:
         if getattr(d, "needs_reference", False) and not hasattr(scene, "reference_at"):
-            raise CaseError(f"output.diagnostics: '{d.name}' compares with an exact solution over time, "
-                            f"which scene '{case.scene.name}' does not provide")
+            raise _refuse(case, "output.diagnostics", f"'{d.name}' compares with an exact solution over time, "
+                                                      f"which scene '{case.scene.name}' does not provide")
     viscous = None
     if case.physics.viscous is not None and case.fluid.nu > 0:
         viscous = registry.get("viscous", case.physics.viscous.name)
-    return Model(
+    model = Model(
         case=case,
         scene=scene,
         kernel=kernel,
@@ -129,5 +263,7 @@ def compose(case: Case) -> Model:
         dim=dim,
         dx=dx,
         h=h_over_dx * dx,
-        n_particles=scene.n_particles(case.scene.opts, case.discretization.resolution),
+        n_particles=n_particles,
     )
+    _check_size(model, h_over_dx)
+    return model

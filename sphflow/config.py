@@ -3,27 +3,61 @@
 Everything a user can get wrong in a case is caught here, before anything runs, and reported
 as one :class:`CaseError` naming the file, the line, the dotted key and what is allowed.
 Plugin names are checked against the installed entry points and plugin options against the
-plugin's own options model, so a case can only name plugins that exist.
+plugin's own options model, so a case can only name plugins that exist. Beyond pydantic: keys
+given twice, alias bombs, booleans for numbers, NaN and infinities, and magnitudes outside
+1e-30..1e30 are refused, in plugin options too. What needs the scene and the kernel (enough
+particles, memory, the number of steps) is checked by :func:`sphflow.compose.compose`; the
+rules are listed in docs/stability.md.
 """
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, ValidationError,
+                      model_validator)
+from pydantic_core import PydanticCustomError
 
 from . import registry
+
+# Every physical number of a case, core or plugin option, is 0 or has a magnitude in
+# [SMALLEST, LARGEST]. float64 spans 1e-308..1e308, and the right-hand side multiplies about ten
+# input-derived factors (the kernel gradient's h^-(dim+2), an energy's rho A0^2 L^4, the pressure
+# c0^2 (rho - rho0)): with each factor inside 1e-30..1e30 no such product over- or underflows.
+SMALLEST, LARGEST = 1e-30, 1e30
+MAX_FILE_BYTES = 1 << 20  # a case or sweep file is a few hundred bytes; 1 MiB is not a case file
+MAX_YAML_NODES = 100_000  # values after aliases are expanded (guards against alias bombs)
+MAX_MESSAGE_LINES = 8  # a message lists at most this many problems, then counts the rest
 
 
 class CaseError(ValueError):
     """Bad input: the CLI prints the message and exits with status 2."""
 
 
+def _not_bool(value):
+    """YAML reads yes/no/true/false as booleans; pydantic would take them as 1 and 0."""
+    if isinstance(value, bool):
+        raise PydanticCustomError("number_type", "Input should be a number, not a boolean")
+    return value
+
+
+def _in_range(value: float) -> float:
+    if value != 0 and not SMALLEST <= abs(value) <= LARGEST:
+        raise PydanticCustomError("number_range",
+                                  f"Input should be 0 or of magnitude between {SMALLEST:g} and {LARGEST:g}")
+    return value
+
+
+Real = Annotated[float, BeforeValidator(_not_bool), AfterValidator(_in_range)]
+Count = Annotated[int, BeforeValidator(_not_bool)]
+
+
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class PluginChoice(Strict):
@@ -54,20 +88,21 @@ class PluginChoice(Strict):
 
 
 class Fluid(Strict):
-    rho0: float = Field(1.0, gt=0, description="reference density [kg m-3]")
-    nu: float = Field(ge=0, description="kinematic viscosity [m2 s-1]; 0 for an inviscid run")
-    c0: float = Field(gt=0, description="artificial sound speed [m s-1], about 10 x max speed")
+    rho0: Real = Field(1.0, gt=0, description="reference density [kg m-3]")
+    nu: Real = Field(ge=0, description="kinematic viscosity [m2 s-1]; 0 for an inviscid run")
+    c0: Real = Field(gt=0, description="artificial sound speed [m s-1], about 10 x max speed")
 
 
 class Discretization(Strict):
-    resolution: int = Field(ge=1, description="particles per reference length (scene-defined, e.g. L/dx)")
+    resolution: Count = Field(ge=1, description="particles per reference length (scene-defined, e.g. L/dx); enough "
+                                                "that a particle can half-fill its kernel support (checked by compose)")
     kernel: PluginChoice = Field(default_factory=lambda: PluginChoice(name="gaussian"))
-    h_over_dx: float | None = Field(None, gt=0, description="smoothing length over spacing; kernel default if unset")
+    h_over_dx: Real | None = Field(None, gt=0, description="smoothing length over spacing; kernel default if unset")
 
 
 class DensityDiffusion(Strict):
     kind: Literal["none", "molteni_colagrossi"] = "none"
-    delta: float = Field(0.1, ge=0, le=1, description="delta of the delta-SPH term D = delta h c0 lap(rho)")
+    delta: Real = Field(0.1, ge=0, le=1, description="delta of the delta-SPH term D = delta h c0 lap(rho)")
 
 
 class Physics(Strict):
@@ -84,15 +119,16 @@ class Physics(Strict):
 
 
 class Time(Strict):
-    t_end: float = Field(gt=0, description="final time [s]")
+    t_end: Real = Field(gt=0, description="final time [s]")
     integrator: PluginChoice = Field(default_factory=lambda: PluginChoice(name="rk4"))
-    cfl: float = Field(0.5, gt=0, le=4, description="acoustic Courant number: dt <= cfl h / (c0 + max|u|)")
-    viscous_number: float = Field(0.125, gt=0, le=1, description="dt <= viscous_number h^2 / nu")
-    force_number: float = Field(0.25, gt=0, le=1, description="dt <= force_number sqrt(h / max|g|)")
+    cfl: Real = Field(0.5, gt=0, le=4, description="acoustic Courant number: dt <= cfl h / (c0 + max|u|)")
+    viscous_number: Real = Field(0.125, gt=0, le=1, description="dt <= viscous_number h^2 / nu")
+    force_number: Real = Field(0.25, gt=0, le=1, description="dt <= force_number sqrt(h / max|g|)")
 
 
 class Output(Strict):
-    every: float = Field(gt=0, description="interval between recorded frames [s]")
+    every: Real = Field(gt=0, description="interval between recorded frames [s]; larger than time.t_end "
+                                          "records t = 0 and t_end only")
     diagnostics: list[PluginChoice] = Field(
         default_factory=lambda: [PluginChoice(name=n) for n in ("energy", "dissipation", "momentum")]
     )
@@ -102,11 +138,13 @@ class Output(Strict):
 class Health(Strict):
     """Run-time checks; a run that fails one stops as diverged."""
 
-    max_density_deviation: float = Field(0.5, gt=0, description="largest |rho/rho0 - 1| tolerated")
-    max_extent_growth: float = Field(20.0, gt=1, description="largest growth of the particle cloud's extent")
+    max_density_deviation: Real = Field(0.5, gt=0, description="largest |rho/rho0 - 1| tolerated")
+    max_extent_growth: Real = Field(20.0, gt=1, description="largest growth of the particle cloud's extent")
 
 
 class Case(Strict):
+    # the name becomes the file name <out>/<name>.nc: no path separator, no leading dot (so no
+    # '..'), at most 120 characters, so the output stays inside the folder the user chose
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=120)
     scene: PluginChoice
     fluid: Fluid
@@ -115,6 +153,14 @@ class Case(Strict):
     time: Time
     output: Output
     health: Health = Field(default_factory=Health)
+    _origin: Any = PrivateAttr(default=None)  # (file, YAML node) when read by load_case
+
+    def where(self, key: str) -> str:
+        """'file:line: ' of a dotted key for messages about this case ('' when not read from a file)."""
+        if self._origin is None:
+            return ""
+        source, node = self._origin
+        return f"{source}{_locate(node, tuple(int(p) if p.isdigit() else p for p in key.split('.')))}: "
 
     def plugin_choices(self):
         """(dotted key, kind, choice) of every plugin the case names."""
@@ -180,20 +226,71 @@ def parse_overrides(items: list[str]) -> dict[str, Any]:
 
 
 def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
+    """The data and node tree of a YAML file; raises CaseError naming the file (and line)."""
     try:
-        text = path.read_text()
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
         raise CaseError(f"{path}: no such file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+    except OSError as exc:  # a folder, no permission, a broken device
         raise CaseError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise CaseError(f"{path}: larger than {MAX_FILE_BYTES >> 20} MiB, which no case or sweep file is")
     try:
-        return yaml.safe_load(text), yaml.compose(text)
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise CaseError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        _check_nodes(path, node)
+        return yaml.safe_load(text), node
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
         raise CaseError(f"{path}{where}: malformed YAML: {exc.problem}") from None
     except yaml.YAMLError as exc:
         raise CaseError(f"{path}: malformed YAML: {exc}") from None
+    except RecursionError:
+        raise CaseError(f"{path}: malformed YAML: nested too deeply") from None
+    except (ValueError, TypeError, OverflowError) as exc:  # PyYAML's constructors, e.g. "!!float abc"
+        raise CaseError(f"{path}: malformed YAML: a tagged value cannot be read ({exc})") from None
+
+
+def _check_nodes(path: Path, root: yaml.Node | None) -> None:
+    """Refuse what PyYAML accepts silently: a key given twice (the last one would win), an
+    alias that contains itself, and aliases expanding to more than MAX_YAML_NODES values."""
+    sizes: dict[int, int] = {}
+
+    def walk(node, keys: tuple, active: set) -> int:
+        if id(node) in sizes:
+            return sizes[id(node)]
+        if id(node) in active:
+            raise CaseError(f"{path}:{node.start_mark.line + 1}: malformed YAML: an alias refers to a value "
+                            f"that contains it")
+        active.add(id(node))
+        size = 1
+        if isinstance(node, yaml.MappingNode):
+            seen: dict[str, int] = {}
+            for k, v in node.value:
+                name = k.value if isinstance(k, yaml.ScalarNode) else None
+                if name is not None and name != "<<":
+                    if name in seen:
+                        dotted = ".".join(map(str, keys + (name,)))
+                        raise CaseError(f"{path}:{k.start_mark.line + 1}: key '{dotted}' is given twice "
+                                        f"(lines {seen[name]} and {k.start_mark.line + 1}); give it once")
+                    seen[name] = k.start_mark.line + 1
+                size += walk(k, keys, active) + walk(v, keys + (name,), active)
+        elif isinstance(node, yaml.SequenceNode):
+            for i, v in enumerate(node.value):
+                size += walk(v, keys + (i,), active)
+        active.discard(id(node))
+        sizes[id(node)] = size
+        if size > MAX_YAML_NODES:
+            raise CaseError(f"{path}: malformed YAML: expands to more than {MAX_YAML_NODES} values (aliases?)")
+        return size
+
+    if root is not None:
+        walk(root, (), set())
 
 
 def _locate(node: yaml.Node | None, loc: tuple) -> str:
@@ -232,8 +329,14 @@ def _fields_at(loc: tuple) -> list[str]:
     return list(getattr(model, "model_fields", {}))
 
 
+def _short(text: str, limit: int = 60) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _describe(err: dict, loc: tuple, allowed: list[str]) -> str:
-    key = ".".join(str(p) for p in loc)
+    key = _short(".".join(str(p) for p in loc), 100)
+    if not loc:
+        return err["msg"]
     if err["type"] == "extra_forbidden":
         close = difflib.get_close_matches(str(loc[-1]), allowed, n=1)
         hint = f"did you mean '{close[0]}'? " if close else ""
@@ -241,17 +344,90 @@ def _describe(err: dict, loc: tuple, allowed: list[str]) -> str:
     if err["type"] == "missing":
         return f"missing key '{key}'"
     value = err.get("input")
-    shown = f" (got {value!r})" if not isinstance(value, (dict, list)) else ""
+    if err["type"] == "model_type":  # a scalar or a list where a section or a plugin belongs
+        got = {list: "a list", tuple: "a list", type(None): "null", bool: "a boolean",
+               str: f"'{_short(str(value), 30)}'"}
+        got = got.get(type(value), "a number" if isinstance(value, (int, float)) else type(value).__name__)
+        if (err.get("ctx") or {}).get("class_name") == "PluginChoice":
+            return f"key '{key}': expected a plugin name, or a mapping with its name and options (got {got})"
+        return f"key '{key}': expected a mapping with keys {', '.join(_fields_at(loc + ('',)))} (got {got})"
+    shown = f" (got {_short(repr(value))})" if not isinstance(value, (dict, list, tuple)) else ""
     return f"key '{key}': {err['msg']}{shown}"
+
+
+def _joined(lines: list[str]) -> CaseError:
+    """One message: the first MAX_MESSAGE_LINES problems, then how many more there are."""
+    shown = lines[:MAX_MESSAGE_LINES]
+    if len(lines) > MAX_MESSAGE_LINES:
+        shown.append(f"... and {len(lines) - MAX_MESSAGE_LINES} more problems")
+    return CaseError("\n".join(shown))
+
+
+def _model_in(annotation) -> Any:
+    """The pydantic model an annotation holds (through Optional and list), or None."""
+    for candidate in getattr(annotation, "__args__", ()) or (annotation,):
+        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
+            return candidate
+        inner = _model_in(candidate) if getattr(candidate, "__args__", None) else None
+        if inner is not None:
+            return inner
+    return None
+
+
+def _user_loc(loc: tuple) -> tuple:
+    """The error location as the user wrote it: a PluginChoice keeps its inline YAML options
+    under "options", which is dropped from the key (a user's own key 'options' elsewhere stays)."""
+    out, model = [], Case
+    for part in loc:
+        if model is PluginChoice and part == "options":
+            model = None
+            continue
+        out.append(part)
+        if isinstance(part, int) or model is None:
+            continue
+        field = model.model_fields.get(part)
+        model = _model_in(field.annotation) if field is not None else None
+    return tuple(out)
 
 
 def _errors(exc: ValidationError, source: str, node) -> CaseError:
     lines = []
     for err in exc.errors():
-        # a PluginChoice keeps its inline YAML options under "options": drop it from the key
-        loc = tuple(p for p in err["loc"] if p != "options")
+        loc = _user_loc(tuple(err["loc"]))
         lines.append(f"{source}{_locate(node, loc)}: {_describe(err, loc, _fields_at(loc))}")
-    return CaseError("\n".join(lines))
+    return _joined(lines)
+
+
+def _number_fields(model: type[BaseModel]) -> set[str]:
+    """Fields of a plugin's options model that hold numbers (int or float, bool excluded)."""
+    out = set()
+    for name, field in model.model_fields.items():
+        ann = field.annotation
+        for candidate in getattr(ann, "__args__", ()) or (ann,):
+            if candidate in (int, float):
+                out.add(name)
+    return out
+
+
+def _option_problems(options_model, raw: dict, resolved) -> list[tuple[tuple, str]]:
+    """(sub-key, problem) for plugin options pydantic accepts but a case must not: booleans
+    for numbers, and floats that are not finite or outside the representable range."""
+    problems = []
+    for name in _number_fields(options_model):
+        if isinstance(raw.get(name), bool):
+            problems.append(((name,), "Input should be a number, not a boolean"))
+    for name in type(resolved).model_fields:
+        value = getattr(resolved, name)
+        values = value if isinstance(value, (tuple, list)) else (value,)
+        for v in values:
+            if isinstance(v, float) and not math.isfinite(v):
+                problems.append(((name,), f"Input should be a finite number (got {v!r})"))
+                break
+            if isinstance(v, float) and v != 0 and not SMALLEST <= abs(v) <= LARGEST:
+                problems.append(((name,), f"Input should be 0 or of magnitude between {SMALLEST:g} and "
+                                          f"{LARGEST:g} (got {v!r})"))
+                break
+    return problems
 
 
 def _resolve_plugins(case: Case, source: str, node) -> None:
@@ -264,18 +440,30 @@ def _resolve_plugins(case: Case, source: str, node) -> None:
         except registry.UnknownPlugin as exc:
             problems.append(f"{source}{_locate(node, loc)}: key '{key}': {exc}")
             continue
+        except Exception as exc:  # an installed entry point whose module does not load
+            problems.append(f"{source}{_locate(node, loc)}: key '{key}': {kind} '{choice.name}' is installed but "
+                            f"does not load ({exc.__class__.__name__}: {exc})")
+            continue
         options_model = getattr(plugin, "options", None)
         if options_model is None:
             continue
+        allowed = list(options_model.model_fields)
         try:
-            choice._resolved = options_model(**choice.options)
+            choice._resolved = options_model.model_validate(choice.options)
         except ValidationError as exc:
             for err in exc.errors():
                 sub = loc + tuple(err["loc"])
-                allowed = list(options_model.model_fields)
                 problems.append(f"{source}{_locate(node, sub)}: {_describe(err, sub, allowed)}")
+            continue
+        except Exception as exc:  # a plugin validator that raises something else
+            problems.append(f"{source}{_locate(node, loc)}: key '{key}': options refused "
+                            f"({exc.__class__.__name__}: {exc})")
+            continue
+        for sub, problem in _option_problems(options_model, choice.options, choice._resolved):
+            sub = loc + sub
+            problems.append(f"{source}{_locate(node, sub)}: key '{'.'.join(map(str, sub))}': {problem}")
     if problems:
-        raise CaseError("\n".join(problems))
+        raise _joined(problems)
 
 
 def load_case(path: str | Path, overrides: dict[str, Any] | None = None) -> Case:
@@ -286,7 +474,9 @@ def load_case(path: str | Path, overrides: dict[str, Any] | None = None) -> Case
         raise CaseError(f"{path}: a case file is a YAML mapping with keys {', '.join(Case.model_fields)}")
     for key, value in (overrides or {}).items():
         _set_path(data, key.split("."), value)
-    return case_from_dict(data, str(path), node)
+    case = case_from_dict(data, str(path), node)
+    case._origin = (str(path), node)
+    return case
 
 
 def case_from_dict(data: dict, source: str = "<case>", node=None) -> Case:

@@ -1,9 +1,18 @@
-"""Run-time health checks: a run that goes unstable stops as *diverged* and says why."""
+"""Run-time health checks: a run that goes unstable stops as *diverged* and says why.
+
+The checks (their names start the message): "non-finite state", "density band" (|rho/rho0 - 1|
+above health.max_density_deviation), "extent" (the cloud grew more than health.max_extent_growth
+times; not checked for a cloud of zero extent) and "time step" (dt below 1e-6 of the first, or
+a first step that is not a positive number). Each names the likely causes and the keys to change.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+STEP_TOO_LARGE = ("a time step too large for the sound speed (lower time.cfl) or the viscosity (lower "
+                  "time.viscous_number), or a tensile instability")
 
 
 @dataclass
@@ -20,23 +29,36 @@ class HealthMonitor:
     """Checks after every step: finite state, density within a band, bounded extent, dt."""
 
     def __init__(self, rho0: float, max_density_deviation: float, max_extent_growth: float, x0: np.ndarray, dt0: float):
+        """``x0``: the initial positions, or their bounding box (2, dim); ``dt0``: the first time step.
+
+        Made before the first frame is written, so an initial state that is already not finite
+        (positions, or velocities through dt0) stops the run before a NaN reaches the dataset."""
+        if not np.isfinite(x0).all():
+            raise Diverged("non-finite state", "the initial positions are NaN or infinite",
+                           "the scene's options give an invalid initial state")
+        if not (np.isfinite(dt0) and dt0 > 0):
+            raise Diverged("time step", f"the first time step is dt = {dt0:.3g} s",
+                           "the initial velocities or body forces are NaN or infinite (the scene's options)")
         self.rho0 = rho0
         self.band = max_density_deviation
-        extent = np.ptp(x0, axis=0).max() if x0.shape[0] > 1 else 0.0
-        self.max_extent = max_extent_growth * max(extent, 1e-300)
+        extent = float(np.ptp(x0, axis=0).max()) if x0.shape[0] > 1 else 0.0
+        # a cloud of zero extent (one particle, or all coincident) has no size to grow from:
+        # any motion would read as infinite growth, so its extent is not checked
+        self.max_extent = max_extent_growth * extent if extent > 0 else np.inf
         self.min_dt = 1e-6 * dt0
 
     def check(self, x: np.ndarray, v: np.ndarray, rho: np.ndarray, dt: float) -> None:
         if not (np.isfinite(x).all() and np.isfinite(v).all() and np.isfinite(rho).all()):
-            raise Diverged("non-finite state", "a position, velocity or density is NaN or infinite",
-                           "time step too large for the sound speed (lower time.cfl) or a tensile instability")
+            raise Diverged("non-finite state", "a position, velocity or density is NaN or infinite", STEP_TOO_LARGE)
         dev = np.abs(rho / self.rho0 - 1.0).max() if rho.size else 0.0
         if dev > self.band:
             raise Diverged("density band", f"max |rho/rho0 - 1| = {dev:.3g} > {self.band:.3g}",
-                           "fluid.c0 too small for the flow's speeds and pressures, or a tensile instability")
-        if x.shape[0] > 1 and np.ptp(x, axis=0).max() > self.max_extent:
+                           "fluid.c0 too small for the flow's speeds and pressures, " + STEP_TOO_LARGE)
+        if x.shape[0] > 1 and np.isfinite(self.max_extent) and np.ptp(x, axis=0).max() > self.max_extent:
             raise Diverged("extent", f"the particles spread over more than {self.max_extent:.3g} m",
-                           "particles ejected by an unstable step (lower time.cfl, raise resolution)")
+                           "particles ejected by an unstable step (lower time.cfl or time.viscous_number, raise "
+                           "discretization.resolution), or a flow that spreads by itself (raise "
+                           "health.max_extent_growth)")
         if dt < self.min_dt:
             raise Diverged("time step", f"dt = {dt:.3g} s collapsed below {self.min_dt:.3g} s",
                            "velocities or body forces grew without bound")

@@ -90,7 +90,8 @@ def test_resume_gives_the_uninterrupted_result_bit_for_bit(tmp_path, monkeypatch
     assert not (tmp_path / "cut" / "stretch.ckpt.npz").exists()
 
 
-def test_resume_refuses_another_case(tmp_path):
+def test_resume_refuses_another_case(tmp_path, monkeypatch):
+    monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
     assert _stop_after_frames(tmp_path, signal.SIGTERM) == 130
     res = subprocess.run(_run_args(tmp_path, "--resume", "--set", "fluid.nu=0.04"), capture_output=True, text=True)
     assert res.returncode == 2 and "another case" in res.stderr and "Traceback" not in res.stderr

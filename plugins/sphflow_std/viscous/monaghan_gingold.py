@@ -7,11 +7,13 @@ its interior limit is mu lap(u) + 2 mu grad(div u) (PHYSICS.md 1.1).
 import numpy as np
 from numba import njit
 
+from pydantic import Field
+
 from sphflow.plugin import Options, ViscousOperator
 
 
 class MGOptions(Options):
-    eps: float = 0.01  # regularisation of 1/r^2, in units of h^2
+    eps: float = Field(0.01, ge=0.0, description="regularisation of 1/r^2, in units of h^2")
 
 
 @njit(cache=True)

@@ -7,11 +7,13 @@ interior limit is mu lap(u) (PHYSICS.md 1.2).
 import numpy as np
 from numba import njit
 
+from pydantic import Field
+
 from sphflow.plugin import Options, ViscousOperator
 
 
 class MorrisOptions(Options):
-    eps: float = 0.01  # regularisation of 1/r^2, in units of h^2
+    eps: float = Field(0.01, ge=0.0, description="regularisation of 1/r^2, in units of h^2")
 
 
 @njit(cache=True)
