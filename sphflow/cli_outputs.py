@@ -148,20 +148,14 @@ def plot(
         fail(f"{run}: nothing to plot (no energy diagnostics and no particle snapshots)")
     fig = plt.figure(figsize=(5.2 * panels, 4.4), layout="constrained")
     i = 0
-    if energy:
-        i += 1
-        ax = fig.add_subplot(1, panels, i)
-        for name in energy:
-            ax.plot(t, ds[name].values, "--" if name.endswith("_exact") else "-", label=name)
-        ax.set(xlabel="t [s]", ylabel=f"energy [{ds[energy[0]].attrs.get('units', '')}]", title="kinetic energy")
-        ax.legend(fontsize="small")
-    if rates:
-        i += 1
-        ax = fig.add_subplot(1, panels, i)
-        for name in rates:
-            ax.plot(t, ds[name].values, "--" if name.endswith("_exact") else "-", label=name)
-        ax.set(xlabel="t [s]", ylabel=f"rate [{ds[rates[0]].attrs.get('units', '')}]", title="energy rates")
-        ax.legend(fontsize="small")
+    for names, quantity, title in ((energy, "energy", "kinetic energy"), (rates, "rate", "energy rates")):
+        if names:
+            i += 1
+            ax = fig.add_subplot(1, panels, i)
+            for name in names:
+                ax.plot(t, ds[name].values, "--" if name.endswith("_exact") else "-", label=name)
+            ax.set(xlabel="t [s]", ylabel=f"{quantity} [{ds[names[0]].attrs.get('units', '')}]", title=title)
+            ax.legend(fontsize="small")
     if frames:
         i += 1
         k = frames[-1]
