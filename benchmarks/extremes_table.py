@@ -47,7 +47,7 @@ VMAX = 1.0 / math.sqrt(2.0)  # the square's largest speed, A0 L / sqrt(2), at it
 # over at most ~1e4 steps here. Measured: E never rose at all between two frames of any stable
 # cell. 1e-6 E(0) leaves room for round-off and flags any real source of energy.
 ENERGY_TOL = 1e-6
-CHECKS = ("non-finite state", "density band", "extent", "time step")
+CHECKS = ("non-finite state", "density band", "extent", "time step", "energy")
 
 
 @dataclass
@@ -99,9 +99,7 @@ CELLS = [
     Cell("combined", "c0 = 5 max|u|, cfl = 3", sets={"fluid.c0": c0_for(5), "time.cfl": 3.0, **SPARSE}),
     Cell("combined", "inviscid, L/dx = 8, c0 = 1 max|u|, cfl = 4",
          sets={"physics.viscous": "null", "discretization.resolution": 8, "fluid.c0": c0_for(1), "time.cfl": 4.0,
-               **SPARSE},
-         known_issue="steps of 0.2/A0 (the output interval caps them; the acoustic limit would allow 0.47 s): RK4's "
-                     "truncation error adds 8e-6 E(0) and no health check looks at the energy"),
+               **SPARSE}),  # steps of 0.2/A0: RK4 adds 8e-6 E(0), which the energy check catches
     # with a body force: the rotating patch, E includes the radial potential
     Cell("body force", "rotating patch, R/dx = 10", case=ROTATING, expect="stable"),
     Cell("body force", "rotating patch, cfl = 4", case=ROTATING,

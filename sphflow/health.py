@@ -3,13 +3,20 @@
 The checks (their names start the message): "non-finite state", "density band" (|rho/rho0 - 1|
 above health.max_density_deviation), "extent" (the cloud grew more than health.max_extent_growth
 times; not checked for a cloud of zero extent) and "time step" (dt below 1e-6 of the first, or
-a first step that is not a positive number). Each names the likely causes and the keys to change.
+a first step that is not a positive number), and, for scenes without a body force, "energy" (the
+kinetic plus elastic energy rose between frames by more than ENERGY_RISE of its initial value).
+Each names the likely causes and the keys to change.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+# The pressure and continuity terms exchange kinetic and elastic energy exactly; viscosity and
+# density diffusion only remove it. A rise beyond RK4's truncation error at safe steps (none was
+# seen in the extremes matrix at cfl <= 3) means the time step is adding energy.
+ENERGY_RISE = 1e-6
 
 STEP_TOO_LARGE = ("a time step too large for the sound speed (lower time.cfl) or the viscosity (lower "
                   "time.viscous_number), or a tensile instability")
@@ -46,6 +53,18 @@ class HealthMonitor:
         # any motion would read as infinite growth, so its extent is not checked
         self.max_extent = max_extent_growth * extent if extent > 0 else np.inf
         self.min_dt = 1e-6 * dt0
+        self.energy0: float | None = None
+        self.energy_low = np.inf
+
+    def check_energy(self, energy: float) -> None:
+        """At an output time, before the frame is written: E_k + elastic energy may only fall."""
+        if self.energy0 is None:
+            self.energy0 = energy
+        rise = energy - self.energy_low
+        if rise > ENERGY_RISE * abs(self.energy0):
+            raise Diverged("energy", f"kinetic + elastic energy rose by {rise / abs(self.energy0):.3g} of its "
+                           f"initial value, with no body force to supply it", STEP_TOO_LARGE)
+        self.energy_low = min(self.energy_low, energy)
 
     def check(self, x: np.ndarray, v: np.ndarray, rho: np.ndarray, dt: float) -> None:
         if not (np.isfinite(x).all() and np.isfinite(v).all() and np.isfinite(rho).all()):

@@ -101,6 +101,8 @@ class Simulation:
             self.rhs_fn.neighbours.invalidate()  # the same list in a resumed run
             before = self.rhs_fn.evaluations  # a resumed run repeats this frame's evaluation
             frame = self.frame(t)
+            if not self.model.forces:
+                monitor.check_energy(_mechanical_energy(P, case.fluid.c0, case.fluid.rho0))
             if on_checkpoint is not None:
                 on_checkpoint(Checkpoint(t=t, steps=steps, next_target=k, frame_index=index,
                                          rhs_evaluations=before, wall_time_s=0.0,
@@ -137,6 +139,13 @@ class Simulation:
         except KeyboardInterrupt:
             return Outcome("interrupted", f"interrupted at t = {t:.6g} s, step {steps}", t, steps)
         return Outcome("completed", f"reached t = {t:.6g} s in {steps} steps", t, steps)
+
+
+def _mechanical_energy(P: Particles, c0: float, rho0: float) -> float:
+    """E_k + sum m e(rho) with e = c0^2 (ln(rho/rho0) + rho0/rho - 1), the internal energy of the
+    linear equation of state: the sum the pressure and continuity terms conserve exactly."""
+    elastic = c0 * c0 * (np.log(P.rho / rho0) + rho0 / P.rho - 1.0)
+    return float(0.5 * np.sum(P.m[:, None] * P.v * P.v) + np.sum(P.m * elastic))
 
 
 def right_hand_side(model: Model, n: int) -> RightHandSide:
