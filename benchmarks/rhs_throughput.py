@@ -45,15 +45,15 @@ def measure(n_target, threads, repeats):
     """One (N, threads) point, run in this process."""
     import numba
 
-    from sphflow.rhs import Physics, RightHandSide
+    from sphflow.rhs import Physics, evaluate
 
     numba.set_num_threads(threads)
     x, dx = jittered_lattice(n_target)
     n = len(x)
     v = np.column_stack([x[:, 0] - 0.5, -(x[:, 1] - 0.5)])
     rho, m = np.ones(n), np.full(n, dx * dx)
-    rhs = RightHandSide(n, Physics(dim=2, h=4 / 3 * dx, rho0=1.0, c0=10.0, mu=1e-3), "gaussian", "monaghan_gingold")
-    rhs(0.0, x, v, rho, m)  # compile or load the cache, then sort by cell as a run does
+    # compile or load the cache, then sort by cell as a run does
+    rhs = evaluate(x, v, rho, m, Physics(dim=2, h=4 / 3 * dx, rho0=1.0, c0=10.0, mu=1e-3), "gaussian", "monaghan_gingold")
     order = rhs.neighbours.cells.order
     x, v = x[order].copy(), v[order].copy()
     builds, evals = [], []

@@ -354,7 +354,7 @@ def compose(case: Case) -> Model:
     diagnostics = [_chosen("diagnostic", d) for d in case.output.diagnostics]
     for d in diagnostics:
         hooks = ["reference_at"] * bool(getattr(d.plugin, "needs_reference", False))
-        for hook in hooks + list(getattr(d.plugin, "scene_fields", ())):
+        for hook in hooks + list(getattr(d.plugin, "scene_fields", ())) + list(getattr(d.plugin, "scene_data", ())):
             if not hasattr(scene, hook):
                 raise _refuse(case, "output.diagnostics", f"'{d.name}' needs the scene's {hook}, which scene "
                                                           f"'{case.scene.name}' does not provide")

@@ -430,6 +430,7 @@ class Frame:
     reference: dict[str, float] = field(default_factory=dict)
     reference_at: Callable[[float], dict[str, float]] | None = None  # the scene's, if it has one
     scene_field: Callable[[str, np.ndarray, float], np.ndarray] | None = None  # scene.<name>(opts, ctx, x, t)
+    scene_data: dict[str, Any] = field(default_factory=dict)  # scene.<name>(opts, ctx), once per run
     _gradient: Callable[[], np.ndarray] | None = None
     _grad_cache: np.ndarray | None = None
 
@@ -476,6 +477,9 @@ class Diagnostic(Protocol):
     scenes that define ``reference_at``. One that lists ``scene_fields = ("exact_velocity", ...)``
     runs only with scenes that define each as a method ``name(opts, ctx, x, t) -> (N, dim)``
     (an exact velocity field, a mode shape) and reads it as ``frame.scene_field(name, x, t)``.
+    One that lists ``scene_data = ("name", ...)`` runs only with scenes that define
+    ``name(opts, ctx)`` (fixed data, e.g. a published table at the case's Reynolds number; a
+    ValueError from it refuses the case) and reads it as ``frame.scene_data[name]``.
     """
 
     name: str

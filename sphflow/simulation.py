@@ -76,6 +76,7 @@ class Simulation:
         exact = getattr(model.scene, "reference_at", None)
         self.reference_at = (lambda t: exact(case.scene.opts, model.scene_context, t)) if exact else None
         self.scene_field = lambda name, x, t: getattr(model.scene, name)(case.scene.opts, model.scene_context, x, t)
+        self.scene_data = _scene_data(model)
         self.period = np.array(model.period)
         pushed = _periodic_force_axes(self, model)
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
@@ -101,7 +102,7 @@ class Simulation:
             x=P.x[fl], v=P.v[fl], rho=P.rho[fl], m=P.m[fl], p=r.p[fl], acc=r.acc, acc_viscous=r.acc_viscous,
             drho=r.drho, acc_body=r.g[fl] if r.forces else None, elastic_energy=elastic, potential_energy=potential,
             reference=self.reference, reference_at=self.reference_at, scene_field=self.scene_field,
-            _gradient=self.velocity_gradient,
+            scene_data=self.scene_data, _gradient=self.velocity_gradient,
         )
 
     def dt_limits(self) -> dict[str, float]:
@@ -243,6 +244,20 @@ class Simulation:
         except KeyboardInterrupt:
             return Outcome("interrupted", f"interrupted at t = {t:.6g} s, step {steps}", t, steps)
         return Outcome("completed", f"reached t = {t:.6g} s in {steps} steps", t, steps)
+
+
+def _scene_data(model: Model) -> dict:
+    """The fixed data the diagnostics ask the scene for, computed once; a ValueError of the
+    scene (e.g. no published table at this Reynolds number) refuses the case."""
+    case, out = model.case, {}
+    for d in model.diagnostics:
+        for name in getattr(d.plugin, "scene_data", ()):
+            try:
+                out[name] = getattr(model.scene, name)(case.scene.opts, model.scene_context)
+            except ValueError as exc:
+                raise CaseError(f"{case.where('output')}key 'output.diagnostics': '{d.name}' needs the scene's "
+                                f"{name}: {exc}") from None
+    return out
 
 
 def _check_walls(walls: dict, model: Model) -> None:

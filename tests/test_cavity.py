@@ -14,11 +14,16 @@ at 0.007, see the docs) and the bounds are the measured values with the spread o
 average (a window of 15-20 s instead of 10-20 s moves the RMS by up to 0.007 at L/dx = 20 and
 0.002 at 40).
 """
+import numpy as np
 import pytest
 import xarray as xr
+from scipy.interpolate import CubicSpline
 
+from sphflow.plugin import Frame
+from sphflow_std.diagnostics.ghia_deviation import DIAGNOSTIC as GHIA
+from sphflow_std.scenes import ghia
 from sphflow_std.scenes.centrelines import ghia_deviation
-from support import sphflow
+from support import lattice, sphflow
 from test_walls import refused
 
 CASE = "cases/cavity.yaml"
@@ -66,3 +71,32 @@ def test_re1000_with_density_diffusion_is_stable_and_converging(tmp_path):
 def test_cavity_without_a_wall_handler_is_refused(tmp_path):
     err = refused(tmp_path, CASE, "physics.boundaries=[]")
     assert "has walls (wall, lid)" in err and "dummy_wall" in err
+
+
+def ghia_frame(offset, n=80):
+    """A unit cavity's fluid lattice carrying u = U (I(y) + offset), v = U II(x), I and II cubic
+    splines through Ghia's tables at Re = 100, with lid speed U = 2."""
+    tables, U, dx = ghia.load(100), 2.0, 1.0 / n
+    x = lattice(n, dx, 2) + 0.5  # cell centres of the unit square
+    table_I, table_II = (CubicSpline(t.coordinate, t.velocity) for t in tables)
+    v = U * np.column_stack([table_I(x[:, 1]) + offset, table_II(x[:, 0])])
+    zeros, rho = np.zeros_like(x), np.ones(len(x))
+    return Frame(t=0.0, dim=2, h=4 * dx / 3, mu=0.01, rho0=1.0, c0=10.0, x=x, v=v, rho=rho, m=rho * dx * dx,
+                 p=rho * 0, acc=zeros, acc_viscous=zeros, drho=rho * 0, reference={"L": 1.0, "U": U, "reynolds": 100.0},
+                 scene_data={"ghia_tables": tables})
+
+
+def test_the_ghia_diagnostic_samples_the_tables_points():
+    """A field equal to Ghia's profiles deviates by the linear fit's curvature error only; a
+    shift of 0.02 lid speeds along u shows as 0.02 in table I and leaves table II alone."""
+    exact = GHIA.compute(ghia_frame(0.0), GHIA.options())
+    shifted = GHIA.compute(ghia_frame(0.02), GHIA.options())
+    assert exact["ghia_table_I_rms"] < 0.004 and exact["ghia_table_II_rms"] < 0.004
+    assert shifted["ghia_table_I_rms"] == pytest.approx(0.02, abs=0.004)
+    assert shifted["ghia_table_II_rms"] == pytest.approx(exact["ghia_table_II_rms"], abs=1e-12)
+    assert set(GHIA.variables(2, GHIA.options())) == set(exact)
+
+
+def test_a_reynolds_number_without_a_ghia_table_is_refused(tmp_path):
+    err = refused(tmp_path, CASE, "fluid.nu=0.0025")
+    assert "ghia_deviation" in err and "Re = 400" in err

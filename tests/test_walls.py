@@ -41,6 +41,9 @@ def check_tank(ds):
     below = x[0, :, 1] < H - 2 * float(ds.attrs["dx"])
     error = np.abs(p[-1] - rho0 * g * (H - x[-1, :, 1]))[below].max() / (rho0 * g * H)
     assert error < 0.02
+    # the pressure_error diagnostic over all rows, the surface's included: exact at the start
+    recorded = ds.pressure_error_max.values
+    assert recorded[0] < 1e-12 and error <= recorded[-1] < 0.02
 
 
 def test_hydrostatic_tank_stays_at_rest_with_hydrostatic_pressure(tmp_path):

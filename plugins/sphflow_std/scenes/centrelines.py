@@ -57,9 +57,15 @@ def ghia_deviation(ds, since):
         # the volumes m / rho up to the common factor m (the scene's masses are all rho0 dx^2)
         for i, sampled in enumerate(centreline_velocities(x, v, 1.0 / rho, h, L, U, tables)):
             mean[i] = mean[i] + sampled / len(snapshots)
+    return deviation(tables, mean)
+
+
+def deviation(tables, sampled):
+    """{table_<I|II>_rms, table_<I|II>_max}: |SPH - Ghia| per lid speed at each table's interior
+    points, from the sampled velocities of :func:`centreline_velocities`."""
     out = {}
-    for profile, sampled in zip(tables, mean):
-        miss = sampled - profile.velocity[profile.interior]
+    for profile, values in zip(tables, sampled):
+        miss = values - profile.velocity[profile.interior]
         out[f"table_{profile.table}_rms"] = float(np.sqrt(np.mean(miss**2)))
         out[f"table_{profile.table}_max"] = float(np.abs(miss).max())
     return out

@@ -51,6 +51,10 @@ class HydrostaticTank:
     def pressure(self, opts, ctx, y):
         return ctx.rho0 * opts.g * (opts.H - y)
 
+    def exact_pressure(self, opts, ctx, x, t):
+        """The hydrostatic pressure at fluid positions x, at every t (the state is at rest)."""
+        return self.pressure(opts, ctx, x[:, 1])
+
     def build(self, opts, ctx):
         dx = self.spacing(opts, ctx.resolution)
         x = block((0.0, 0.0), (round(opts.W / dx), ctx.resolution), dx)

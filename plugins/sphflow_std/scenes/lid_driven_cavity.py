@@ -5,13 +5,15 @@ Particles on a lattice of spacing dx = L / resolution, at rest, m = rho0 dx^2; d
 particles (Adami et al. 2012) in as many layers as the kernel needs. The lid's layers span the
 whole top, above the side walls too, carry the velocity (U, 0) and the normal (0, -1) of the
 lid surface. Reference: the steady centreline velocities of Ghia, Ghia & Shin (1982), tables I
-and II (``ghia``), compared by ``centrelines.ghia_deviation`` on the last snapshot.
+and II (``ghia``): recorded per frame by the ``ghia_deviation`` diagnostic, and averaged over
+snapshots by ``centrelines.ghia_deviation``.
 """
 import numpy as np
 from pydantic import Field
 
 from sphflow.plugin import InitialState, Options, SetState
 
+from . import ghia
 from .lattice import block, walls_around
 
 
@@ -56,6 +58,13 @@ class LidDrivenCavity:
 
     def reference(self, opts, ctx):
         return {"reynolds": opts.U * opts.L / ctx.nu, "L": opts.L, "U": opts.U}
+
+    def ghia_tables(self, opts, ctx):
+        """Ghia et al.'s tables I and II at this Re (ValueError where none is transcribed)."""
+        reynolds = opts.U * opts.L / ctx.nu
+        if abs(reynolds - round(reynolds)) > 1e-6 * reynolds:
+            raise ValueError(f"Re = U L / nu = {reynolds:.6g} is not one of Ghia et al.'s tables")
+        return ghia.load(round(reynolds))
 
 
 SCENE = LidDrivenCavity()
