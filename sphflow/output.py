@@ -15,6 +15,7 @@ import numpy as np
 from .config import CaseError
 from .plugin import Variable
 
+PARTICLE_DIM = "particle"  # the dimension of every per-particle variable (snapshots, set flags)
 SNAPSHOT_FIELDS = {
     "x": ("m", "particle position", True),
     "v": ("m s-1", "particle velocity", True),
@@ -53,15 +54,15 @@ class Recorder:
                 nc.error_of = var.error_of
         if self.snapshots:
             n, dim = snapshot_shape
-            self.ds.createDimension("particle", n)
+            self.ds.createDimension(PARTICLE_DIM, n)
             self.ds.createDimension("dim", dim)
             for name, (units, long_name, vector) in SNAPSHOT_FIELDS.items():
-                dims = ("time", "particle", "dim") if vector else ("time", "particle")
+                dims = ("time", PARTICLE_DIM, "dim") if vector else ("time", PARTICLE_DIM)
                 nc = self.ds.createVariable(name, "f8", dims, zlib=True, complevel=1, fill_value=np.nan)
                 nc.units, nc.long_name = units, long_name
             if particle_sets is not None:
                 ids, names = particle_sets
-                nc = self.ds.createVariable("particle_set", "i1", ("particle",))
+                nc = self.ds.createVariable("particle_set", "i1", (PARTICLE_DIM,))
                 nc[:] = ids
                 nc.long_name = "particle set of each particle"
                 nc.flag_values = np.arange(len(names), dtype=np.int8)

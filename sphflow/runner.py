@@ -53,7 +53,7 @@ from .checkpoint import checkpoint_path
 from .compose import compose
 from .config import Case, CaseError, _read_yaml, _set_path, case_from_dict
 from .outdir import dataset_lock, usable_folder
-from .output import SNAPSHOT_FIELDS, write_dataset
+from .output import PARTICLE_DIM, write_dataset
 
 SWEEP_KEYS = ("base", "set", "grid", "zip")
 STATUSES = ("pending", "running", "completed", "failed", "diverged", "interrupted", "io_error")
@@ -672,11 +672,11 @@ def _snap(t: np.ndarray) -> np.ndarray:
 
 
 def _open_run(path: Path) -> xr.Dataset:
-    """The run's scalars and profiles over time, with its attributes; particle snapshots stay
-    on disk (their size changes with the resolution)."""
+    """The run's scalars and profiles over time, with its attributes; whatever is per particle
+    (snapshots, the particle-set flags) stays on disk: its size changes with the resolution."""
     try:
         with xr.open_dataset(path) as ds:
-            recorded = ds[[name for name in ds.data_vars if name not in SNAPSHOT_FIELDS]].load()
+            recorded = ds[[name for name, var in ds.data_vars.items() if PARTICLE_DIM not in var.dims]].load()
     except (OSError, ValueError) as exc:
         raise CaseError(f"{path}: not a readable run dataset ({exc}); delete it and run the sweep again "
                         "(that run then runs again)") from None

@@ -76,3 +76,17 @@ def test_a_variable_without_the_mark_is_not_reported(sweep):
     assert "kinetic_energy" not in formulation.recorded  # recorded by the run, not an error
     text = _markdown([formulation], "sweep.yaml")
     assert "copy_with_the_mark" in text and "copy_without_the_mark" not in text
+
+
+def test_a_sweep_of_wall_runs_with_snapshots_combines_and_reports_their_pressure_error(tmp_path):
+    """Runs of different resolutions hold snapshots and particle-set flags of different sizes:
+    the combined sweep leaves every per-particle variable in the runs (it once tried to align
+    them and failed) and keeps the marked errors, here the tank's pressure_error."""
+    out, manifest = small_sweep(tmp_path, "cases/hydrostatic_tank.yaml",
+                                "set: {time.t_end: 0.02, output.every: 0.01}\ngrid:\n  discretization.resolution: [10, 20]\n")
+    combine(out)
+    with xr.open_dataset(out / "sweep.nc") as ds:
+        assert "particle" not in ds.dims and "pressure_error_max" in ds
+        assert ds.pressure_error_max.attrs["error_of"] == "the scene's exact pressure field"
+    make_report(out)
+    assert _table_with((out / "report.md").read_text(), "pressure_error_max (end)")
