@@ -1,7 +1,8 @@
-"""The ``sphflow`` command line. Exit codes: 0 completed, 2 bad input, 3 diverged, 4 output could not be
-written (io_error), 130 interrupted."""
+"""The ``sphflow`` command line. Exit codes: 0 completed, 1 internal error (a bug; `sweep`: some runs
+failed), 2 bad input, 3 diverged, 4 output could not be written (io_error), 130 interrupted."""
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -15,11 +16,13 @@ from rich.table import Table
 from . import cli_analysis, cli_outputs, cli_reference, cli_runner, registry
 from .compose import Model, compose
 from .config import Case, load_case, parse_overrides
-from .console import BAD_INPUT, IO_ERROR, bad_input, err, fail, out
+from .console import BAD_INPUT, INTERNAL_ERROR, IO_ERROR, SHOW_TRACEBACK, bad_input, err, fail, internal_error, out
 
-EXIT = {"completed": 0, "bad input": BAD_INPUT, "diverged": 3, "io_error": IO_ERROR, "interrupted": 130}
+EXIT = {"completed": 0, "failed": INTERNAL_ERROR, "bad input": BAD_INPUT, "diverged": 3, "io_error": IO_ERROR,
+        "interrupted": 130}
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, help="Plugin-based SPH for viscous free-surface flows.")
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Plugin-based SPH for viscous free-surface flows.")
 analyze_app = typer.Typer(no_args_is_help=True, help="Continuous-form analysis of the SPH operators.")
 app.add_typer(analyze_app, name="analyze")
 app.add_typer(cli_reference.app, name="reference")
@@ -169,3 +172,7 @@ def main() -> None:
         app()
     except KeyboardInterrupt:
         sys.exit(EXIT["interrupted"])
+    except Exception as exc:
+        if os.environ.get(SHOW_TRACEBACK) == "1":
+            raise
+        sys.exit(internal_error(exc))

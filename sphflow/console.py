@@ -11,6 +11,8 @@ from .config import CaseError
 
 BAD_INPUT = 2
 IO_ERROR = 4  # an output could not be written (a full disk, an I/O error)
+INTERNAL_ERROR = 1  # a bug in sphflow or a plugin: one line, the traceback only on request
+SHOW_TRACEBACK = "SPHFLOW_TRACEBACK"  # set to 1 for the traceback of an internal error
 
 out = Console()
 err = Console(stderr=True)
@@ -20,6 +22,14 @@ def fail(message: str) -> None:
     """One message on stderr and exit status 2: what every user mistake ends in."""
     err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(BAD_INPUT)
+
+
+def internal_error(exc: Exception) -> int:
+    """One line for an exception nothing expected; what was written stays (files are renamed
+    into place only when complete). Returns the exit status."""
+    err.print(f"[bold red]internal error:[/] {escape(f'{type(exc).__name__}: {exc}')} (a bug in sphflow or a "
+              f"plugin; {SHOW_TRACEBACK}=1 shows the traceback)", highlight=False, soft_wrap=True)
+    return INTERNAL_ERROR
 
 
 def output_failed(exc: OSError) -> None:

@@ -62,7 +62,7 @@ STYLE = {"pending": "dim", "running": "cyan", "completed": "green", "failed": "r
          "diverged": "yellow", "interrupted": "magenta", "io_error": "red"}
 COSTS = {"wall_time_s": "s", "rhs_evaluations": "1", "n_particles": "1"}
 RESERVED = {"time", "status", "run_id", *COSTS}  # names sweep.nc uses for itself
-EXIT_STATUS = {0: "completed", 3: "diverged", 4: "io_error", 130: "interrupted"}  # of `sphflow run`
+EXIT_STATUS = {0: "completed", 1: "failed", 3: "diverged", 4: "io_error", 130: "interrupted"}  # of `sphflow run`
 TERM_GRACE_S = 10.0  # a run stopped by SIGTERM finishes its dataset within this, or is killed
 _PR_SET_PDEATHSIG = 1
 _LIBC = ctypes.CDLL(None) if sys.platform.startswith("linux") else None

@@ -1,8 +1,10 @@
 """One run end to end: case -> model -> simulation -> run dataset on disk."""
 from __future__ import annotations
 
+import os
 import signal
 import time
+import traceback
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,10 +16,11 @@ from . import __version__, registry
 from .checkpoint import Checkpoint, checkpoint_path, remove_stale_temporaries
 from .compose import Model, compose
 from .config import Case, CaseError
+from .console import SHOW_TRACEBACK
 from .outdir import OutputFailed, dataset_lock, ensure_room, usable_folder
 from .output import Recorder
 from .plugin import Frame
-from .simulation import Simulation
+from .simulation import Outcome, Simulation
 
 
 @dataclass
@@ -139,7 +142,8 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool) -
                         f"frame {checkpoint.frame_index}; delete both and run again without --resume")
     ckpt = checkpoint_path(dataset)
     frame_bytes = _frame_bytes(model, P.n, P.dim, case.output.snapshots)
-    progress = {"steps": checkpoint.steps if checkpoint else 0, "saved": checkpoint}  # for an io_error's report
+    progress = {"steps": checkpoint.steps if checkpoint else 0, "t": checkpoint.t if checkpoint else 0.0,
+                "saved": checkpoint}  # for the report of an io_error or a failure
 
     def on_checkpoint(c: Checkpoint) -> None:
         c.wall_time_s = earlier + time.perf_counter() - start
@@ -152,7 +156,7 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool) -
         progress["saved"] = c
 
     def stepped(t: float, steps: int) -> None:
-        progress["steps"] = steps
+        progress["steps"], progress["t"] = steps, t
         if on_step is not None:
             on_step(t, steps)
 
@@ -177,6 +181,12 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool) -
     except OutputFailed as failure:
         wall = time.perf_counter() - start + earlier
         return _stop_on_io_error(failure, recorder, progress["saved"], sim, wall, progress["steps"], earlier_builds)
+    except Exception as exc:  # a bug in sphflow or a plugin: the dataset ends as failed, with its frames
+        if os.environ.get(SHOW_TRACEBACK) == "1":
+            traceback.print_exc()
+        outcome = Outcome("failed", f"internal error at t = {progress['t']:.6g} s, {type(exc).__name__}: {exc} (a bug "
+                                    f"in sphflow or a plugin; {SHOW_TRACEBACK}=1 shows the traceback); the frames "
+                                    "before are kept", progress["t"], progress["steps"])
     wall = earlier + time.perf_counter() - start
     try:
         path = recorder.finish(outcome.status, _final_attrs(outcome.message, wall, sim, outcome.steps, outcome.t,

@@ -56,7 +56,7 @@ def _frames_between(interval: float | None, every: float) -> int:
 
 @dataclass
 class Outcome:
-    status: str  # completed | diverged | interrupted
+    status: str  # completed | diverged | interrupted | failed (an internal error)
     message: str
     t: float
     steps: int

@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from sphflow.plugin import Kernel, Options, ViscousOperator
+from sphflow.plugin import Kernel, Options, ViscousOperator, Variable
 from sphflow_std.kernels import gaussian
 
 
@@ -259,3 +259,21 @@ def _wall(name, fn):
 WALL_NO_BODY_FORCE = _wall("wall_no_body_force", _wall_no_body_force)
 WALL_FLIPPED = _wall("wall_flipped", _wall_flipped)
 WALL_ZERO = _wall("wall_zero", _wall_zero)
+
+
+class _Crashing:
+    """A diagnostic with a bug: it raises from its second frame on."""
+
+    name = "crashing"
+    options = Options
+
+    def variables(self, dim, opts):
+        return {"never": Variable("1", "recorded at t = 0 only")}
+
+    def compute(self, frame, opts):
+        if frame.t > 0.0:
+            raise ZeroDivisionError("a bug in a diagnostic")
+        return {"never": 0.0}
+
+
+CRASHING_DIAGNOSTIC = _Crashing()

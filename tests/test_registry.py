@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+import xarray as xr
 
 import broken_plugins
 from sphflow import registry
@@ -216,6 +217,22 @@ def test_a_case_naming_a_broken_plugin_gets_one_error(broken, tmp_path):
     assert "discretization.kernel" in msg and "kernel 'missing'" in msg and "sphflow-broken 0.3" in msg
     assert "No module named 'sphflow_no_such_module'" in msg
     assert not (tmp_path / "out").exists()
+
+
+def test_a_plugin_that_raises_mid_run_ends_the_run_failed_with_its_frames_and_exit_1(tmp_path, on_path):
+    """A bug in a plugin is not a user's mistake: the dataset is finished with status "failed"
+    and the frames before, one line names the exception, exit 1; the traceback only with
+    SPHFLOW_TRACEBACK=1. The diagnostic here raises from its second frame on."""
+    env = on_path(distribution(tmp_path / "crash", "sphflow-crash", "0.1",
+                               {"sphflow.diagnostics": ["crashing = broken_plugins:CRASHING_DIAGNOSTIC"]}))
+    args = ("run", CASE, *QUICK, "--set", "output.diagnostics=[energy, crashing]", "--out", tmp_path / "out")
+    res = sphflow(*args, env=env)
+    assert res.returncode == 1 and "Traceback" not in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and "ZeroDivisionError: a bug in a diagnostic" in res.stderr
+    with xr.open_dataset(tmp_path / "out" / "stretch.nc") as ds:
+        assert ds.attrs["status"] == "failed" and ds.sizes["time"] == 1 and float(ds.time[0]) == 0.0
+    shown = sphflow(*args, env={**env, "SPHFLOW_TRACEBACK": "1"})
+    assert shown.returncode == 1 and "Traceback" in shown.stderr
 
 
 # --- two distributions, one name ------------------------------------------------------------
