@@ -162,6 +162,7 @@ for command in (cli_runner.sweep, cli_runner.status, cli_runner.report, cli_outp
                 cli_outputs.schema):
     app.command()(command)
 analyze_app.command("profile")(cli_analysis.profile)
+app.command()(cli_analysis.budget)
 
 
 def main() -> None:

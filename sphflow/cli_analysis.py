@@ -1,4 +1,5 @@
-"""``sphflow analyze profile``: the free-surface singularity of a case, measured on its particles.
+"""``sphflow analyze profile``: the free-surface singularity of a case, measured on its particles;
+``sphflow budget``: the energy budget of a run.
 
 Heavy imports (numba, the pair loop) wait until the command runs, so ``sphflow --help`` stays fast.
 """
@@ -11,8 +12,25 @@ from typing import List, Optional
 import typer
 from rich.table import Table
 
-from .config import parse_overrides
+from .config import CaseError, parse_overrides
 from .console import bad_input, fail, out as out_console
+
+
+def budget(runs: List[Path] = typer.Argument(..., help="run datasets (.nc) that recorded energy, energy_budget "
+                                                          "and energy_rates")):
+    """Where each run's kinetic and elastic energy went: the change from the first to the last frame
+    against the time integrals of viscous dissipation, wall work, density diffusion and body forces."""
+    from . import budget as energy
+    from .cli_outputs import _open_run
+
+    for run in runs:
+        ds = _open_run(run)
+        with bad_input():
+            try:
+                b = energy.budget(ds)
+            except CaseError as exc:
+                raise CaseError(f"{run}: {exc}") from None
+        out_console.print(energy.table(b, f"energy budget of {run.name} ({ds.attrs.get('case_name', '')})"))
 
 
 def _slope_text(slope: float, resolutions: int) -> str:

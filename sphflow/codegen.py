@@ -51,6 +51,12 @@ class LoopSpec:
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis; () for none
 
     @property
+    def splits(self) -> bool:
+        """The loop also returns the parts of acc and drho the energy budget needs (the walls'
+        and density diffusion's), which only a case with walls or diffusion has."""
+        return self.wall_target is not None or self.diffusion_target is not None
+
+    @property
     def periodic_axes(self) -> list[int]:
         return [k for k, p in enumerate(self.period) if p > 0]
 
@@ -128,7 +134,8 @@ def source_for(spec: LoopSpec) -> str:
     template = files("sphflow").joinpath("templates/pair_loop.py.tmpl").read_text()
     flags = {"VISCOUS": spec.viscous_target is not None, "D2W": spec.uses_d2w,
              "DIFFUSION": spec.diffusion_target is not None, "GRADIENT": spec.diffusion_gradient,
-             "WALLS": spec.wall_target is not None, "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes)}
+             "WALLS": spec.wall_target is not None, "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
+             "SPLIT": spec.splits}
     period = tuple(spec.period) or (0.0,) * spec.dim
     return render(template, spec.dim, flags, {"imports": "\n".join(imports), "dim": spec.dim,
                                               "support": repr(spec.support), "period": repr(period)}, period)

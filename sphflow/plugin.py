@@ -405,7 +405,11 @@ class Frame:
     """The state at an output time, with the accelerations of its right-hand side.
 
     ``acc`` is the total acceleration, ``acc_viscous`` its viscous part, ``acc_body`` its
-    body-force part, ``drho`` dρ/dt; all of the fluid particles only.
+    body-force part, ``drho`` dρ/dt; all of the fluid particles only. For the energy budget:
+    ``acc_wall_pressure`` and ``acc_wall_viscous`` are the parts of acc from the fluid-wall
+    pairs (the latter also inside acc_viscous), ``drho_wall`` the fluid-wall pairs' part of
+    drho, ``drho_diffusion`` density diffusion's part (None where the case has no walls, or no
+    diffusion).
     ``velocity_gradient()`` gives the renormalised SPH gradient (N, dim, dim), exact for
     linear fields even at a free surface, computed once per frame on first use.
     """
@@ -425,6 +429,10 @@ class Frame:
     acc_viscous: np.ndarray
     drho: np.ndarray
     acc_body: np.ndarray | None = None  # the body-force part of acc (None: no body force)
+    acc_wall_pressure: np.ndarray | None = None  # fluid-wall pairs' pressure part of acc (None: no walls)
+    acc_wall_viscous: np.ndarray | None = None  # fluid-wall pairs' viscous part of acc (None: no walls)
+    drho_wall: np.ndarray | None = None  # fluid-wall pairs' part of drho (None: no walls)
+    drho_diffusion: np.ndarray | None = None  # density diffusion's part of drho (None: no diffusion)
     elastic_energy: float = 0.0  # sum m e(rho) of the equation of state
     potential_energy: float | None = None  # sum m phi of the body forces (None: one has no potential)
     reference: dict[str, float] = field(default_factory=dict)
@@ -448,6 +456,11 @@ class Frame:
     def power(self, acc: np.ndarray) -> float:
         """sum_i m_i u_i . acc_i: the rate at which an acceleration field changes E_k."""
         return float(np.sum(self.m[:, None] * self.v * acc))
+
+    def elastic_rate(self, drho: np.ndarray) -> float:
+        """sum_i m_i (p_i / rho_i^2) drho_i: the rate at which a density rate changes the
+        elastic energy sum m e(rho) (de/drho = p / rho^2)."""
+        return float(np.sum(self.m * self.p / self.rho**2 * drho))
 
 
 @dataclass(frozen=True)

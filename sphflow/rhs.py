@@ -28,13 +28,33 @@ class Physics:
     mu: float
 
 
+class _Split:
+    """The parts of the fluid's acc and drho that the energy budget needs, as the loop leaves
+    them (fluid rows; None for a term the case does not have): the fluid-wall pairs' pressure
+    and viscous accelerations, their continuity rate, and density diffusion's rate."""
+
+    def __init__(self, n: int, nf: int, dim: int, walls: bool, diffusion: bool):
+        self.all = np.zeros((n, 2 * dim + 2))
+        fluid = self.all[:nf]
+        self.acc_wall_pressure = fluid[:, :dim] if walls else None
+        self.acc_wall_viscous = fluid[:, dim:2 * dim] if walls else None
+        self.drho_wall = fluid[:, 2 * dim] if walls else None
+        self.drho_diffusion = fluid[:, 2 * dim + 1] if diffusion else None
+
+    def fields(self) -> dict:
+        """The four parts by their Frame names."""
+        return {name: getattr(self, name) for name in ("acc_wall_pressure", "acc_wall_viscous", "drho_wall",
+                                                       "drho_diffusion")}
+
+
 class RightHandSide:
     def __init__(self, n: int, phys: Physics, scheme: Scheme, n_fluid: int | None = None):
         """``n`` particles, the first ``n_fluid`` (all, if None) of them fluid, the rest walls."""
         self.phys, self.scheme = phys, scheme
         self.n_fluid = n if n_fluid is None else n_fluid
         self.kernel = scheme.kernel.plugin
-        self.loop = codegen.load(scheme.loop_spec(phys.dim))
+        spec = scheme.loop_spec(phys.dim)
+        self.loop = codegen.load(spec)
         ctx = OperatorContext(dim=phys.dim, h=phys.h, mu=phys.mu, rho0=phys.rho0, c0=phys.c0)
         op, dd, wall = scheme.viscous, scheme.diffusion, scheme.wall
         self.vprm = op.plugin.parameters(ctx, op.opts) if op else np.zeros(1)
@@ -51,6 +71,7 @@ class RightHandSide:
         self.acc_all = np.zeros((n, phys.dim))
         self.avisc_all = np.zeros((n, phys.dim))
         self.drho, self.acc, self.acc_viscous = self.drho_all[:nf], self.acc_all[:nf], self.avisc_all[:nf]
+        self.split = _Split(n, nf, phys.dim, walls=wall is not None, diffusion=dd is not None) if spec.splits else None
         self.g = np.zeros((n, phys.dim))  # body force at every particle (walls: for their pressure)
         self.vv = np.zeros((n, phys.dim)) if wall else np.zeros((1, phys.dim))
         self.grad = np.zeros((n, phys.dim)) if dd and dd.plugin.needs_gradient else np.zeros((1, phys.dim))
@@ -67,9 +88,10 @@ class RightHandSide:
             for force, prm in self.forces:
                 force.add(x, t, prm, self.g)
             self.gmax = float(np.sqrt((self.g[:nf] ** 2).sum(axis=1).max())) if nf else 0.0
+        split = () if self.split is None else (self.split.all,)
         self.loop.rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
                       self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all, self.avisc_all,
-                      self.npairs)
+                      self.npairs, *split)
         if self.forces:
             self.acc += self.g[:nf]
         self.evaluations += 1

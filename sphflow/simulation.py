@@ -100,6 +100,7 @@ class Simulation:
             t=t, dim=P.dim, h=m.h, mu=m.mu, rho0=f.rho0, c0=f.c0,
             x=P.x[fl], v=P.v[fl], rho=P.rho[fl], m=P.m[fl], p=r.p[fl], acc=r.acc, acc_viscous=r.acc_viscous,
             drho=r.drho, acc_body=r.g[fl] if r.forces else None, elastic_energy=elastic, potential_energy=potential,
+            **(r.split.fields() if r.split else {}),
             reference=self.reference, reference_at=self.reference_at, scene_field=self.scene_field,
             _gradient=self.velocity_gradient,
         )
