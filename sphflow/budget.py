@@ -2,13 +2,14 @@
 
 The ``energy_rates`` diagnostic records at every frame the terms into which the scheme splits
 d(E_k + E_el)/dt exactly (fluid-fluid pressure power and elastic rate cancel pair by pair; what
-is left is viscous dissipation, the walls' work, density diffusion and the body forces). Here
-they are integrated over the frames by the trapezoid rule and set against the change of the
-energies read at the first and last frame. The trapezoid's error for a smooth rate falls as
-every^2; Richardson's rule estimates it from the same integral over every other frame,
-(T_h - T_2h) / 3, and the residual less that estimate (Simpson's rule) is what is left once
-the frames' spacing is accounted for: the time integrator's own error. A body force with a
-potential also closes the potential energy: dE_pot/dt = -body power.
+is left is viscous dissipation, the walls' work, density diffusion and the body forces) and
+their integrals over every step of the run (sphflow/rate_integrals.py: as accurate as the
+integrator). These are set against the change of the energies read at the first and last
+frame; the residual is what the time integration leaves unaccounted. Beside them the table
+gives each term's trapezoid over the frames alone with Richardson's estimate of its error,
+(T_h - T_2h) / 3 from the same rule over every other frame: it shows how far apart the frames
+may be for a rate that swings with the acoustic period or jumps at an impulsive start. A body
+force with a potential also closes the potential energy: dE_pot/dt = -body power.
 """
 from __future__ import annotations
 
@@ -30,14 +31,16 @@ TERMS = (
     ("body forces", "body_power"),
 )
 ENERGIES = ("kinetic_energy", "elastic_energy", "potential_energy")
-NEEDED = ENERGIES + tuple(name for _, name in TERMS) + ("rate_identity_residual",)
+NEEDED = ENERGIES + tuple(name for _, name in TERMS) + tuple(f"{name}_integral" for _, name in TERMS) + (
+    "rate_identity_residual",)
 
 
 @dataclass
 class Line:
     label: str
-    value: float  # J (per unit of the missing depth)
-    quadrature: float  # Richardson estimate of the trapezoid's error in value (NaN: too few frames)
+    value: float  # J (per unit of the missing depth): over the steps, or the change of an energy
+    trapezoid: float = math.nan  # the same over the frames alone
+    quadrature: float = math.nan  # Richardson's estimate of the trapezoid's error (NaN: too few frames)
 
 
 @dataclass
@@ -57,6 +60,11 @@ class Budget:
     def residual(self) -> float:
         """Delta E_k + Delta E_el less the integrated rates: the joules not accounted for."""
         return self._value("E_k") + self._value("E_el") - sum(line.value for line in self.terms)
+
+    @property
+    def frames_residual(self) -> float:
+        """The residual with the trapezoid over the frames in place of the step integrals."""
+        return self._value("E_k") + self._value("E_el") - sum(line.trapezoid for line in self.terms)
 
     @property
     def quadrature(self) -> float:
@@ -95,29 +103,30 @@ def budget(ds: xr.Dataset) -> Budget:
         raise CaseError("the run has fewer than two frames: no budget to close")
     sub = ds.isel(time=np.flatnonzero(ok))
     t = sub["time"].values.astype(float)
-    changes = [Line(label, float(sub[name].values[-1] - sub[name].values[0]), 0.0)
-               for label, name in zip(("E_k", "E_el", "E_pot"), ENERGIES)]
-    terms = [Line(label, *integrate(t, sub[name].values)) for label, name in TERMS]
+    def change(name):
+        return float(sub[name].values[-1] - sub[name].values[0])
+
+    changes = [Line(label, change(name)) for label, name in zip(("E_k", "E_el", "E_pot"), ENERGIES)]
+    terms = [Line(label, change(f"{name}_integral"), *integrate(t, sub[name].values)) for label, name in TERMS]
     return Budget(t0=float(t[0]), t_end=float(t[-1]), frames=len(t), units=ds["kinetic_energy"].attrs.get("units", ""),
                   changes=changes, terms=terms, identity=float(np.nanmax(np.abs(sub["rate_identity_residual"].values))))
 
 
 def rows(b: Budget) -> list[list[str]]:
-    """[what, joules, share of the largest flow, trapezoid error estimate] for each line."""
+    """[what, joules, share of the largest flow, trapezoid over the frames, its error estimate]."""
     share = (lambda x: f"{x / b.scale:+.2e}") if b.scale > 0 else (lambda x: "-")
-    out = [[f"change of {line.label}", f"{line.value:+.6e}", share(line.value), "exact"] for line in b.changes]
-    out += [[f"integral of {line.label}", f"{line.value:+.6e}", share(line.value), f"{line.quadrature:+.1e}"]
-            for line in b.terms]
+    out = [[f"change of {line.label}", f"{line.value:+.6e}", share(line.value), "", ""] for line in b.changes]
+    out += [[f"integral of {line.label}", f"{line.value:+.6e}", share(line.value), f"{line.trapezoid:+.6e}",
+             f"{line.quadrature:+.1e}"] for line in b.terms]
     out.append(["residual: change of E_k + E_el less the integrals", f"{b.residual:+.3e}", share(b.residual),
-                f"{b.quadrature:+.1e}"])
-    out.append(["residual after Richardson's correction", f"{b.residual - b.quadrature:+.3e}",
-                share(b.residual - b.quadrature), ""])
+                f"{b.frames_residual:+.3e}", f"{b.quadrature:+.1e}"])
     out.append(["change of E_pot + integral of body forces", f"{b.potential_residual:+.3e}",
-                share(b.potential_residual), ""])
+                share(b.potential_residual), "", ""])
     return out
 
 
-COLUMNS = ("", "joules", "share of the largest flow", "trapezoid error estimate")
+COLUMNS = ("", "joules (over the steps)", "share of the largest flow", "trapezoid over the frames",
+           "its error estimate")
 
 
 def caption(b: Budget) -> str:

@@ -24,7 +24,7 @@ import numpy as np
 
 from .config import CaseError
 
-FORMAT = 2  # bump when the fields change: an older file is then refused, not misread
+FORMAT = 3  # bump when the fields change: an older file is then refused, not misread
 _STATE = "integrator_"  # prefix of the integrator's state arrays in the file
 _SCALARS = {"t": float, "steps": int, "next_target": int, "frame_index": int, "rhs_evaluations": int,
             "wall_time_s": float, "dt0": float, "case_yaml": str,
@@ -52,6 +52,7 @@ class Checkpoint:
     pid: np.ndarray
     case_yaml: str
     list_builds: int = 0  # neighbour-list builds before this frame's (set by runs.run_case)
+    rate_integrals: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the energy budget's, if kept
     integrator: dict[str, np.ndarray] = field(default_factory=dict)  # what the integrator carries over
 
     def _arrays(self) -> dict[str, np.ndarray]:

@@ -36,6 +36,8 @@ __all__ = [
     "Diagnostic",
     "Frame",
     "Variable",
+    "BUDGET_TERMS",
+    "budget_rates",
     "Options",
     "energy_units",
     "power_units",
@@ -400,6 +402,31 @@ class Integrator(Protocol):
 # diagnostics
 
 
+BUDGET_TERMS = ("viscous_power_fluid", "wall_viscous_power", "wall_pressure_power", "wall_elastic_rate",
+                "diffusion_elastic_rate", "body_power")
+
+
+def budget_rates(m, v, p, rho, acc_viscous, acc_body=None, acc_wall_pressure=None, acc_wall_viscous=None,
+                 drho_wall=None, drho_diffusion=None) -> np.ndarray:
+    """The terms of d(E_k + E_el)/dt in the order of BUDGET_TERMS (a part that is None is 0).
+
+    With the pressure term -(1/rho_i) sum_j (p_i + p_j) V_j grad_i W_ij and the continuity rate
+    rho_i sum_j V_j u_ij . grad_i W_ij over the same pairs, a fluid-fluid pair's pressure power
+    and elastic rate sum m (p / rho^2) drho cancel (swap i and j in either double sum), so these
+    are all of it: fluid-pair viscous power, the wall pairs' viscous and pressure power and
+    elastic rate (continuity with the wall's own velocity), density diffusion's elastic rate,
+    the body forces' power."""
+    def power(acc):
+        return 0.0 if acc is None else float(np.sum(m[:, None] * v * acc))
+
+    def elastic(drho):
+        return 0.0 if drho is None else float(np.sum(m * p / rho**2 * drho))
+
+    wall_viscous = power(acc_wall_viscous)
+    return np.array([power(acc_viscous) - wall_viscous, wall_viscous, power(acc_wall_pressure), elastic(drho_wall),
+                     elastic(drho_diffusion), power(acc_body)])
+
+
 @dataclass
 class Frame:
     """The state at an output time, with the accelerations of its right-hand side.
@@ -410,6 +437,8 @@ class Frame:
     pairs (the latter also inside acc_viscous), ``drho_wall`` the fluid-wall pairs' part of
     drho, ``drho_diffusion`` density diffusion's part (None where the case has no walls, or no
     diffusion).
+    ``rate_integrals`` are the BUDGET_TERMS integrated over every step of the run from t = 0,
+    kept only for a diagnostic that declares ``step_integrals = True``.
     ``velocity_gradient()`` gives the renormalised SPH gradient (N, dim, dim), exact for
     linear fields even at a free surface, computed once per frame on first use.
     """
@@ -433,6 +462,7 @@ class Frame:
     acc_wall_viscous: np.ndarray | None = None  # fluid-wall pairs' viscous part of acc (None: no walls)
     drho_wall: np.ndarray | None = None  # fluid-wall pairs' part of drho (None: no walls)
     drho_diffusion: np.ndarray | None = None  # density diffusion's part of drho (None: no diffusion)
+    rate_integrals: np.ndarray | None = None  # of the BUDGET_TERMS over the steps from t = 0 (None: not kept)
     elastic_energy: float = 0.0  # sum m e(rho) of the equation of state
     potential_energy: float | None = None  # sum m phi of the body forces (None: one has no potential)
     reference: dict[str, float] = field(default_factory=dict)
@@ -456,6 +486,12 @@ class Frame:
     def power(self, acc: np.ndarray) -> float:
         """sum_i m_i u_i . acc_i: the rate at which an acceleration field changes E_k."""
         return float(np.sum(self.m[:, None] * self.v * acc))
+
+    def budget_rates(self) -> dict[str, float]:
+        """The terms of d(E_k + E_el)/dt at this frame (:func:`budget_rates`)."""
+        return dict(zip(BUDGET_TERMS, budget_rates(self.m, self.v, self.p, self.rho, self.acc_viscous, self.acc_body,
+                                                   self.acc_wall_pressure, self.acc_wall_viscous, self.drho_wall,
+                                                   self.drho_diffusion)))
 
     def elastic_rate(self, drho: np.ndarray) -> float:
         """sum_i m_i (p_i / rho_i^2) drho_i: the rate at which a density rate changes the
@@ -489,6 +525,8 @@ class Diagnostic(Protocol):
     scenes that define ``reference_at``. One that lists ``scene_fields = ("exact_velocity", ...)``
     runs only with scenes that define each as a method ``name(opts, ctx, x, t) -> (N, dim)``
     (an exact velocity field, a mode shape) and reads it as ``frame.scene_field(name, x, t)``.
+    One with ``step_integrals = True`` makes the run integrate the energy budget's rates over
+    every step (``frame.rate_integrals``), at the cost of a few sums per right-hand side.
     """
 
     name: str

@@ -20,7 +20,8 @@ from .config import CaseError
 from .health import Diverged, HealthMonitor
 from .neighbors import NonFinitePositions
 from .particles import Particles
-from .plugin import Frame
+from .plugin import BUDGET_TERMS, Frame, budget_rates
+from .rate_integrals import RateIntegrals
 from .rhs import Physics, RightHandSide
 
 REORDER_EVERY = 50  # steps between re-sorts of the particle arrays by cell (memory locality)
@@ -79,12 +80,19 @@ class Simulation:
         self.period = np.array(model.period)
         pushed = _periodic_force_axes(self, model)
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
+        wanted = any(getattr(d.plugin, "step_integrals", False) for d in model.diagnostics)
+        self.integrals = RateIntegrals(len(BUDGET_TERMS)) if wanted else None
 
     def rhs(self, t: float, x: np.ndarray, v: np.ndarray, rho: np.ndarray):
         """The integrator's right-hand side. It advances the fluid rows of the particle arrays in
         place and passes them back, so the loop reads the whole state (walls included)."""
         P = self.particles
-        return self.rhs_fn(t, P.x, P.v, P.rho, P.m)
+        out = self.rhs_fn(t, P.x, P.v, P.rho, P.m)
+        if self.integrals is not None:
+            r, fl = self.rhs_fn, P.fluid
+            self.integrals.sample(t, budget_rates(P.m[fl], P.v[fl], r.p[fl], P.rho[fl], r.acc_viscous,
+                                                  r.g[fl] if r.forces else None, **(r.split.fields() if r.split else {})))
+        return out
 
     def velocity_gradient(self) -> np.ndarray:
         P = self.particles
@@ -101,6 +109,7 @@ class Simulation:
             x=P.x[fl], v=P.v[fl], rho=P.rho[fl], m=P.m[fl], p=r.p[fl], acc=r.acc, acc_viscous=r.acc_viscous,
             drho=r.drho, acc_body=r.g[fl] if r.forces else None, elastic_energy=elastic, potential_energy=potential,
             **(r.split.fields() if r.split else {}),
+            rate_integrals=None if self.integrals is None else self.integrals.total.copy(),
             reference=self.reference, reference_at=self.reference_at, scene_field=self.scene_field,
             _gradient=self.velocity_gradient,
         )
@@ -188,6 +197,8 @@ class Simulation:
             P.x, P.v, P.rho, P.m, P.pid = resume.x, resume.v, resume.rho, resume.m, resume.pid
             self.integrator.load_state(resume.integrator) if resume.integrator else None
             self.rhs_fn.evaluations = resume.rhs_evaluations
+            if self.integrals is not None:
+                self.integrals.total[:] = resume.rate_integrals
 
         def checkpoint(ev: Event) -> None:
             if on_checkpoint is not None and (ev.index % checkpoint_every == 0 or ev.final):
@@ -195,6 +206,7 @@ class Simulation:
                                          rhs_evaluations=ev.evaluations, wall_time_s=0.0,
                                          dt0=dt0, x0_box=box,
                                          x=P.x, v=P.v, rho=P.rho, m=P.m, pid=P.pid, case_yaml=case.to_yaml(),
+                                         rate_integrals=np.zeros(0) if self.integrals is None else self.integrals.total,
                                          integrator={k: a.copy() for k, a in self.integrator.state().items()}))
 
         def emit() -> None:
@@ -223,8 +235,11 @@ class Simulation:
                 self.integrator.step(t, dt, P.x[fl], P.v[fl], P.rho[fl], self.rhs)
                 if periodic:
                     self.wrap()
+                t_next = target if math.isclose(t + dt, target, rel_tol=1e-12, abs_tol=1e-15) else t + dt
+                if self.integrals is not None:
+                    self.integrals.step(t, t_next)
                 steps += 1
-                t = target if math.isclose(t + dt, target, rel_tol=1e-12, abs_tol=1e-15) else t + dt
+                t = t_next
                 for callback in step_callbacks:
                     callback.act(Event(t, steps, dt, index, False, self.rhs_fn.evaluations))
                 if steps % REORDER_EVERY == 0:

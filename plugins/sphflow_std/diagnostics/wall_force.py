@@ -3,10 +3,10 @@
 Fluid-fluid pair forces cancel in sum (the pressure gradient and viscous operators conserve
 linear momentum), so the walls' force on the fluid is F_wall = sum_i m_i (a_i - g_i) over the
 fluid, exactly. A tank at rest carries the weight of its water (F_wall = -M g); a channel's
-walls balance the driving force once the flow is steady. The wall power, sum m u . (a - g)
-less the fluid's own pair power, needs the pair split the loop does not keep; recorded instead
-is the total non-body power sum m u . (a - g), which is the wall work plus the fluid's own
-(pressure, viscous) power.
+walls balance the driving force once the flow is steady. ``surface_power`` is the total
+non-body power sum m u . (a - g): the wall pairs' power plus the fluid's own (pressure,
+viscous). The walls' work alone, their pressure and viscous pairs and their share of the
+elastic rate, is the ``energy_rates`` diagnostic's ``wall_work_rate``.
 """
 import numpy as np
 
