@@ -18,6 +18,10 @@ against an independent reference (the variable attribute ``error_of``, set from
 |value| over time, the observed order of both, and a Pareto panel of the first. The report
 names no diagnostic: what the runs recorded with the mark is what it shows.
 
+Runs that recorded the energy budget's rates (the ``energy_rates`` diagnostic with ``energy`` and
+``energy_budget``) get a section "Energy budget": each run's table of sphflow/budget.py, where
+its kinetic and elastic energy went and what is left unaccounted.
+
 A *formulation* is one point of the sweep's dimensions other than the resolution (the
 dimension that carries ``discretization.resolution``); without that dimension each run
 stands alone and has no convergence order.
@@ -35,6 +39,7 @@ import xarray as xr
 from rich.table import Table
 from scipy.optimize import brentq
 
+from . import budget as energy
 from .config import CaseError
 from .runner import Manifest, combine, write_atomic
 
@@ -279,7 +284,33 @@ def _marked_markdown(formulations: list[Formulation]) -> list[str]:
     ]
 
 
-def _markdown(formulations: list[Formulation], sweep: str) -> str:
+def budgets(out: Path) -> list[tuple[str, energy.Budget]]:
+    """(run label, energy budget) of each completed run of the sweep that recorded the rates."""
+    found = []
+    for record in Manifest.load(out).runs.values():
+        path = out / "runs" / f"{record.id}.nc"
+        if record.status != "completed" or not path.exists():
+            continue
+        with xr.open_dataset(path) as ds:
+            if all(name in ds for name in energy.NEEDED):
+                label = ", ".join(f"{key} = {value}" for key, value in record.values.items()) or record.id
+                found.append((f"{label} (run {record.id})", energy.budget(ds.load())))
+    return found
+
+
+def _budget_markdown(found: list[tuple[str, energy.Budget]]) -> list[str]:
+    if not found:
+        return []
+    return ["## Energy budget",
+            "Where each run's kinetic and elastic energy went from its first to its last frame: the change of each "
+            "energy against the time integrals, over every step, of the terms d(E_k + E_el)/dt is made of "
+            "(fluid-fluid pressure power and elastic rate cancel pair by pair). The residual is what the time "
+            "integration leaves unaccounted; beside it the trapezoid over the frames alone and Richardson's "
+            "estimate of its error.",
+            *(energy.markdown(b, label) for label, b in found)]
+
+
+def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str, energy.Budget]] = ()) -> str:
     return "\n\n".join([
         f"# Speed and accuracy of `{sweep}`",
         "Errors are relative. dEk/dt(0): P_V(0) / reference_dEk_dt_0 - 1 (P_V the viscous power) and "
@@ -292,6 +323,7 @@ def _markdown(formulations: list[Formulation], sweep: str) -> str:
         _markdown_table(ORDER_COLUMNS, _order_rows(formulations)),
         *_marked_markdown(formulations),
         "## Error against wall time", "![error against wall time, with the Pareto front](pareto.png)",
+        *_budget_markdown(list(found)),
     ]) + "\n"
 
 
@@ -354,6 +386,6 @@ def make_report(out_dir: str | Path) -> list[Path]:
     out = Path(out_dir)
     formulations, sweep = _load(out)
     paths = [out / "report.md", out / "pareto.png"]
-    write_atomic(paths[0], _markdown(formulations, sweep))
+    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out)))
     _plot(formulations, paths[1])
     return paths
