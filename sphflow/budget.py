@@ -78,8 +78,8 @@ class Budget:
 
     @property
     def scale(self) -> float:
-        """The largest flow of the budget: |Delta (E_k + E_el)| or the largest |term|."""
-        return max([abs(self._value("E_k") + self._value("E_el"))] + [abs(line.value) for line in self.terms])
+        """The largest flow of the budget: the largest |change| of an energy or |term|."""
+        return max(abs(line.value) for line in self.changes + self.terms if math.isfinite(line.value))
 
 
 def integrate(t: np.ndarray, y: np.ndarray) -> tuple[float, float]:
