@@ -30,7 +30,7 @@ def budget(runs: List[Path] = typer.Argument(..., help="run datasets (.nc) that 
                 b = energy.budget(ds)
             except CaseError as exc:
                 raise CaseError(f"{run}: {exc}") from None
-        out_console.print(energy.table(b, f"energy budget of {run.name} ({ds.attrs.get('case_name', '')})"))
+        out_console.print(energy.table(b, f"energy budget of {run}"))
 
 
 def _slope_text(slope: float, resolutions: int) -> str:
