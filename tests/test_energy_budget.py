@@ -9,10 +9,6 @@ the step, so the residual is the integrator's (RK4: 16 expected; the kernel's cu
 rates slightly rough, which the bounds below leave a factor 2 for). The trapezoid over the
 frames alone (every 0.1 s) leaves 19%: the tank's rates swing with the acoustic period.
 """
-import signal
-import subprocess
-import time
-
 import numpy as np
 import pytest
 import xarray as xr
@@ -20,7 +16,7 @@ import xarray as xr
 from sphflow.budget import budget, integrate
 from sphflow.rate_integrals import RateIntegrals, weights
 from support import sphflow
-from test_run_endings import _run_args, frames_written
+from test_run_endings import killed_and_resumed
 
 BUDGET = "output.diagnostics=[energy, energy_budget, energy_rates]"
 WALL_TERMS = ("wall_viscous_power", "wall_pressure_power", "wall_elastic_rate")
@@ -107,19 +103,8 @@ def test_step_integrals_resume_bit_for_bit(tmp_path, monkeypatch):
     """The integrals travel in the checkpoint: a run killed after a few frames and resumed ends
     with the uninterrupted run's dataset, integrals included, to the last bit."""
     monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
-    extra = ("--set", BUDGET, "--set", "physics.density_diffusion=antuono")
-    full = subprocess.run(_run_args(tmp_path / "full", *extra), capture_output=True, text=True, timeout=300)
-    assert full.returncode == 0, full.stderr
-    proc = subprocess.Popen(_run_args(tmp_path / "cut", *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    deadline = time.time() + 300
-    while frames_written(tmp_path / "cut" / "stretch.nc.part") < 8 and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGKILL)
-    proc.communicate(timeout=120)
-    resumed = subprocess.run(_run_args(tmp_path / "cut", *extra, "--resume"), capture_output=True, text=True,
-                             timeout=300)
-    assert resumed.returncode == 0, resumed.stderr
-    with xr.open_dataset(tmp_path / "full" / "stretch.nc") as a, xr.open_dataset(tmp_path / "cut" / "stretch.nc") as b:
+    full, cut = killed_and_resumed(tmp_path, "--set", BUDGET, "--set", "physics.density_diffusion=antuono")
+    with xr.open_dataset(full) as a, xr.open_dataset(cut) as b:
         assert b.attrs["status"] == "completed" and a.sizes["time"] == b.sizes["time"] == 31
         assert np.any(a.viscous_power_fluid_integral.values != 0.0)
         xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())

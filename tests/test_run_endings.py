@@ -105,7 +105,16 @@ def test_a_stateful_integrator_resumes_bit_for_bit_from_a_sparser_checkpoint(tmp
     so a run killed mid-way and resumed from a checkpoint taken every third frame ends with the
     uninterrupted dataset to the last bit (frames after the checkpoint are written again)."""
     monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
-    extra = ("--set", "time.integrator=kick_drift_kick", "--set", "output.checkpoint_every=0.03")
+    full, cut = killed_and_resumed(tmp_path, "--set", "time.integrator=kick_drift_kick",
+                                   "--set", "output.checkpoint_every=0.03")
+    with xr.open_dataset(full) as a, xr.open_dataset(cut) as b:
+        assert b.attrs["status"] == "completed" and a.sizes["time"] == b.sizes["time"] == 31
+        xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
+        assert a.attrs["rhs_evaluations"] == b.attrs["rhs_evaluations"]
+
+
+def killed_and_resumed(tmp_path, *extra):
+    """(dataset of the run never stopped, dataset of the same run killed after 8 frames and resumed)."""
     full = subprocess.run(_run_args(tmp_path / "full", *extra), capture_output=True, text=True, timeout=300)
     assert full.returncode == 0, full.stderr
     proc = subprocess.Popen(_run_args(tmp_path / "cut", *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -117,10 +126,7 @@ def test_a_stateful_integrator_resumes_bit_for_bit_from_a_sparser_checkpoint(tmp
     resumed = subprocess.run(_run_args(tmp_path / "cut", *extra, "--resume"), capture_output=True, text=True,
                              timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    with xr.open_dataset(tmp_path / "full" / "stretch.nc") as a, xr.open_dataset(tmp_path / "cut" / "stretch.nc") as b:
-        assert b.attrs["status"] == "completed" and a.sizes["time"] == b.sizes["time"] == 31
-        xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
-        assert a.attrs["rhs_evaluations"] == b.attrs["rhs_evaluations"]
+    return tmp_path / "full" / "stretch.nc", tmp_path / "cut" / "stretch.nc"
 
 
 def test_t_end_a_rounding_past_the_last_frame_ends_there_without_a_sliver_step(tmp_path):
