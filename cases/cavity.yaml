@@ -26,4 +26,4 @@ output:
   every: 0.5
   snapshots: true
   snapshot_every: 5.0
-  diagnostics: [energy, momentum, wall_force, ghia_deviation]
+  diagnostics: [energy, energy_budget, energy_rates, momentum, wall_force, ghia_deviation]

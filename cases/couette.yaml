@@ -26,4 +26,4 @@ time:
   integrator: rk4
 output:
   every: 0.05
-  diagnostics: [energy, momentum, wall_force, velocity_error]
+  diagnostics: [energy, energy_budget, energy_rates, momentum, wall_force, velocity_error]

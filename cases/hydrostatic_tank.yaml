@@ -32,4 +32,4 @@ time:
 output:
   every: 0.1
   snapshots: true
-  diagnostics: [energy, dissipation, momentum, wall_force, pressure_error]
+  diagnostics: [energy, energy_budget, energy_rates, dissipation, momentum, wall_force, pressure_error]

@@ -25,4 +25,4 @@ time:
   integrator: rk4
 output:
   every: 0.05
-  diagnostics: [energy, momentum, reference, velocity_error]
+  diagnostics: [energy, energy_budget, energy_rates, momentum, reference, velocity_error]
