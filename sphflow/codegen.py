@@ -13,7 +13,7 @@ repeated for each dimension with ``@k`` replaced by 0..dim-1 (``#@each_but_last`
 ``(e_0 + e_1 + ...)`` and ``@any(e)`` becomes ``(e_0 or e_1 ...)``. The loop then keeps its vectors in scalar locals, as hand-written code.
 
 Each term of the scheme is a plugin imported by its entry-point target: kernel, equation of
-state, viscous operator, density diffusion and wall handler; a term the case does not name is
+state, viscous operator, density diffusion, wall handler and shifting law; a term the case does not name is
 dropped from the source (``#@if``), so the loop holds exactly the physics of the case.
 """
 from __future__ import annotations
@@ -49,6 +49,7 @@ class LoopSpec:
     wall_target: str | None = None  # the wall handler, None for a scene without walls
     no_slip: bool = False  # fluid-wall pairs carry the viscous force (wall velocity extrapolated)
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis; () for none
+    shifting_target: str | None = None  # the shifting law, None for none (its pass is left out)
 
     @property
     def periodic_axes(self) -> list[int]:
@@ -111,6 +112,7 @@ _TERMS = (
     ("viscous_target", "_viscous", {"viscous_pair": "pair"}),
     ("diffusion_target", "_diffusion", {"diffusion_pair": "pair"}),
     ("wall_target", "_wall", {"wall_pressure": "wall_pressure"}),
+    ("shifting_target", "_shifting", {"shifting_pair": "pair", "shifting_coefficient": "coefficient"}),
 )
 
 
@@ -128,7 +130,8 @@ def source_for(spec: LoopSpec) -> str:
     template = files("sphflow").joinpath("templates/pair_loop.py.tmpl").read_text()
     flags = {"VISCOUS": spec.viscous_target is not None, "D2W": spec.uses_d2w,
              "DIFFUSION": spec.diffusion_target is not None, "GRADIENT": spec.diffusion_gradient,
-             "WALLS": spec.wall_target is not None, "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes)}
+             "WALLS": spec.wall_target is not None, "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
+             "SHIFTING": spec.shifting_target is not None}
     period = tuple(spec.period) or (0.0,) * spec.dim
     return render(template, spec.dim, flags, {"imports": "\n".join(imports), "dim": spec.dim,
                                               "support": repr(spec.support), "period": repr(period)}, period)

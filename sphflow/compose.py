@@ -106,6 +106,7 @@ class Model:
     n_particles: int
     wall_sets: tuple[str, ...] = ()
     boundaries: list[Chosen] = field(default_factory=list)  # every handler the case names
+    shifting: Chosen | None = None  # particle shifting between steps, None for none
 
     @property
     def mu(self) -> float:
@@ -141,7 +142,7 @@ class Model:
     def scheme(self) -> Scheme:
         """The right-hand side's terms, with each force's parameters."""
         return Scheme(kernel=self.kernel, eos=self.eos, viscous=self.viscous, diffusion=self.diffusion,
-                      wall=self.wall, period=self.period,
+                      wall=self.wall, shifting=self.shifting, period=self.period,
                       wall_parameters=self.wall.plugin.parameters(self.wall.opts, self.domain) if self.wall else None,
                       forces=tuple((f.plugin, f.plugin.parameters(f.opts, self.dim)) for f in self.forces))
 
@@ -173,6 +174,8 @@ class Model:
             ("walls", self.wall is not None,
              f"{self.wall.name} on {', '.join(self.wall_sets)}" if self.wall else "the scene has no wall particles"),
             ("periodic", bool(periodic), ", ".join(periodic) if periodic else "no periodic axis"),
+            ("particle shifting", self.shifting is not None,
+             self.shifting.name if self.shifting is not None else "physics.shifting is none"),
         ]
 
     def memory_estimate(self) -> int:
@@ -382,6 +385,7 @@ def compose(case: Case) -> Model:
         n_particles=n_particles,
         wall_sets=wall_sets,
         boundaries=boundaries,
+        shifting=_chosen("shifting", case.physics.shifting) if case.physics.shifting is not None else None,
     )
     if diffusion is not None and model.density_diffusion <= 0:
         model.diffusion = None  # delta = 0: the term is left out, not computed as zero

@@ -110,12 +110,18 @@ def _density_diffusion(value):
     return None if value == "none" else value
 
 
+def _none_is_off(value):
+    return None if value == "none" else value
+
+
 class Physics(Strict):
     viscous: PluginChoice | None = Field(description="viscous operator; null for an inviscid run")
     equation_of_state: PluginChoice = Field(default_factory=lambda: PluginChoice(name="linear"),
                                             description="p(rho); 'linear' is p = c0^2 (rho - rho0)")
     density_diffusion: Annotated[PluginChoice | None, BeforeValidator(_density_diffusion)] = Field(
         None, description="delta-SPH term in the continuity equation (e.g. molteni_colagrossi, antuono); null for none")
+    shifting: Annotated[PluginChoice | None, BeforeValidator(_none_is_off)] = Field(
+        None, description="particle shifting after every step (e.g. fickian); null for none")
     forces: list[PluginChoice] = Field(default_factory=list)
     boundaries: list[PluginChoice] = Field(default_factory=list,
                                            description="boundary handlers (e.g. dummy_wall, periodic); a free "
@@ -189,6 +195,8 @@ class Case(Strict):
         yield "physics.equation_of_state", "eos", self.physics.equation_of_state
         if self.physics.density_diffusion is not None:
             yield "physics.density_diffusion", "density_diffusion", self.physics.density_diffusion
+        if self.physics.shifting is not None:
+            yield "physics.shifting", "shifting", self.physics.shifting
         for i, f in enumerate(self.physics.forces):
             yield f"physics.forces.{i}", "force", f
         for i, b in enumerate(self.physics.boundaries):
@@ -200,6 +208,8 @@ class Case(Strict):
     def to_dict(self) -> dict:
         """Plain data with plugin choices written as in YAML (round-trips through load)."""
         data = self.model_dump(mode="json")
+        if data["physics"]["shifting"] is None:
+            del data["physics"]["shifting"]  # a case without it reads and records as before shifting existed
         for key, _, choice in self.plugin_choices():
             _set_path(data, key.split("."), choice.as_yaml())
         return data

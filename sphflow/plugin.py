@@ -22,6 +22,8 @@ __all__ = [
     "EquationOfState",
     "EosContext",
     "DensityDiffusion",
+    "Shifting",
+    "ShiftingContext",
     "Boundary",
     "Domain",
     "SetState",
@@ -131,6 +133,46 @@ class DensityDiffusion:
     pair: Callable[[float, float, float, float], float]
     coefficient: Callable[[Any, Any], float]
     needs_gradient: bool = False
+    options: type[Options] = Options
+    reference: str = ""
+
+
+# --------------------------------------------------------------------------------------------
+# particle shifting
+
+
+@dataclass(frozen=True)
+class ShiftingContext:
+    """What a shifting law's ``parameters`` may depend on; fixed for a run."""
+
+    dim: int
+    h: float
+    dx: float  # the initial lattice spacing
+    w_dx: float  # W(dx), the kernel at one spacing (the reference of a tensile term)
+
+
+@dataclass(frozen=True)
+class Shifting:
+    """A particle regularisation applied after every completed time step, to the fluid only.
+
+    The core moves each fluid particle by dr_i = -D_i G_i with
+    G_i = sum_j ``pair(W_ij, fr, V_j, prm)`` r_ij over every neighbour j (fluid and walls;
+    walls never move), D_i = ``coefficient(|u_i|, max |u|, dt, prm)``, and |dr_i| capped at
+    ``max_shift(opts)`` dx. All dr_i are computed before any particle moves. If
+    ``corrects(opts)``, u_i and rho_i are carried to the new position to first order,
+    u_i += (grad u)_i dr_i, rho_i += (grad rho)_i . dr_i, with the renormalised gradients over
+    fluid neighbours (exact for linear fields). ``pair`` and ``coefficient`` are numba
+    functions (``cache=True``) the generated loop imports by target; fr = (dW/dr)/r < 0, so
+    grad_i W_ij = fr r_ij. ``parameters(ctx, opts)`` (ctx a :class:`ShiftingContext`) is the
+    float64 array ``prm``.
+    """
+
+    name: str
+    pair: Callable[[float, float, float, np.ndarray], float]
+    coefficient: Callable[[float, float, float, np.ndarray], float]
+    parameters: Callable[[ShiftingContext, Any], np.ndarray]
+    max_shift: Callable[[Any], float]  # largest |dr| per step, in units of dx
+    corrects: Callable[[Any], bool]  # the first-order correction of u and rho
     options: type[Options] = Options
     reference: str = ""
 

@@ -21,13 +21,14 @@ from functools import lru_cache
 from importlib.metadata import EntryPoint, entry_points
 
 from .plugin import (Boundary, DensityDiffusion, Diagnostic, EquationOfState, Force, Integrator, Kernel, Scene,
-                     ViscousOperator)
+                     Shifting, ViscousOperator)
 
 GROUPS = {
     "kernel": "sphflow.kernels",
     "viscous": "sphflow.viscous",
     "eos": "sphflow.equations_of_state",
     "density_diffusion": "sphflow.density_diffusion",
+    "shifting": "sphflow.shifting",
     "boundary": "sphflow.boundaries",
     "force": "sphflow.forces",
     "integrator": "sphflow.integrators",
@@ -43,6 +44,7 @@ CONTRACTS: dict[str, type] = {
     "viscous": ViscousOperator,
     "eos": EquationOfState,
     "density_diffusion": DensityDiffusion,
+    "shifting": Shifting,
     "boundary": Boundary,
     "force": Force,
     "integrator": Integrator,

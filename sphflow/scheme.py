@@ -46,6 +46,7 @@ class Scheme:
     viscous: Chosen | None = None
     diffusion: Chosen | None = None
     wall: Chosen | None = None
+    shifting: Chosen | None = None  # its pass is compiled into the same module, run between steps
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis
     wall_parameters: Any = None  # the wall handler's parameters(opts, domain), computed by compose
     forces: tuple = field(default_factory=tuple)  # (Force, prm) pairs
@@ -64,4 +65,5 @@ class Scheme:
             wall_target=wall.target if wall else None,
             no_slip=bool(wall and wall.plugin.no_slip(wall.opts)),
             period=tuple(self.period) if any(p > 0 for p in self.period) else (),
+            shifting_target=self.shifting.target if self.shifting else None,
         )

@@ -22,6 +22,7 @@ from .neighbors import NonFinitePositions
 from .particles import Particles
 from .plugin import Frame
 from .rhs import Physics, RightHandSide
+from .shifting import Shifter
 
 REORDER_EVERY = 50  # steps between re-sorts of the particle arrays by cell (memory locality)
 FRAME_ROUNDING = 1e-9  # output times within this fraction of output.every of t_end are t_end
@@ -72,6 +73,7 @@ class Simulation:
         P = self.particles
         self.rhs_fn = right_hand_side(model, P.n, P.n_fluid)
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
+        self.shifter = self._shifter(model) if model.shifting is not None else None
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
         exact = getattr(model.scene, "reference_at", None)
         self.reference_at = (lambda t: exact(case.scene.opts, model.scene_context, t)) if exact else None
@@ -79,6 +81,25 @@ class Simulation:
         self.period = np.array(model.period)
         pushed = _periodic_force_axes(self, model)
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
+
+    def _shifter(self, model: Model) -> Shifter:
+        """The shifting pass; refused for a free surface, or with an integrator whose carried-over
+        data (a first-same-as-last slope) would be stale after the shift and that cannot reset it."""
+        P, case = self.particles, model.case
+        if self.integrator.state() and not hasattr(self.integrator, "reset"):
+            raise CaseError(f"{case.where('physics.shifting')}key 'physics.shifting': integrator "
+                            f"'{model.integrator.name}' carries data across steps and has no reset(), so its state "
+                            f"would not follow the shifted particles; use rk4")
+        shifter = Shifter(self.rhs_fn, model.shifting, model.dx)
+        shifter.refuse_free_surface(P.x, P.v, P.rho, P.m, case.where("physics.shifting"))
+        return shifter
+
+    def shift(self, dt: float) -> None:
+        """Particle shifting after a step; an integrator with carried-over data recomputes it."""
+        P = self.particles
+        self.shifter(P.x, P.v, P.rho, P.m, dt)
+        if hasattr(self.integrator, "reset"):
+            self.integrator.reset()
 
     def rhs(self, t: float, x: np.ndarray, v: np.ndarray, rho: np.ndarray):
         """The integrator's right-hand side. It advances the fluid rows of the particle arrays in
@@ -220,6 +241,8 @@ class Simulation:
                 dt = _step_towards(min(self.dt_limits().values()), target - t)
                 fl = P.fluid
                 self.integrator.step(t, dt, P.x[fl], P.v[fl], P.rho[fl], self.rhs)
+                if self.shifter is not None:
+                    self.shift(dt)
                 if periodic:
                     self.wrap()
                 steps += 1
@@ -311,3 +334,5 @@ def warm_up(model: Model) -> None:
     rho, m = np.full(2, model.case.fluid.rho0), np.ones(2)
     rhs(0.0, x, np.zeros_like(x), rho, m)
     rhs.velocity_gradient(x, np.zeros_like(x), rho, m)
+    if model.shifting is not None:
+        Shifter(rhs, model.shifting, model.dx)(x, np.zeros_like(x), rho, m, 0.0)

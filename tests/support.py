@@ -1,9 +1,11 @@
 """Shared helpers of the test suite: lattices, fields and an independent CLI runner."""
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 
 def lattice(n_side: int, dx: float, dim: int) -> np.ndarray:
@@ -18,6 +20,29 @@ SPHFLOW = Path(sys.executable).with_name("sphflow")  # the installed console scr
 def sphflow(*args, cwd=None, timeout=600):
     """Run the installed CLI as a user does, in a fresh process; returns the CompletedProcess."""
     return subprocess.run([str(SPHFLOW), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+
+
+def frames_written(part: Path) -> int:
+    """Frames a run's .part dataset holds so far (0 if none yet, or caught mid-write)."""
+    if not part.exists():
+        return 0
+    try:
+        with xr.open_dataset(part, lock=False) as ds:
+            return ds.sizes["time"]
+    except OSError:  # caught mid-write: try again
+        return 0
+
+
+def signal_after_frames(args, part: Path, frames: int, sig) -> int:
+    """Start the CLI command ``args`` (a list), send it ``sig`` once ``part`` holds ``frames``
+    frames; returns its exit code."""
+    proc = subprocess.Popen(list(map(str, args)), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 300
+    while frames_written(part) < frames and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    proc.send_signal(sig)
+    proc.communicate(timeout=120)
+    return proc.returncode
 
 
 def small_sweep(folder: Path, base: str, body: str):

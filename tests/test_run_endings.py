@@ -7,19 +7,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from support import SPHFLOW
+from support import SPHFLOW, frames_written, signal_after_frames
 
 CASE = "cases/stretch.yaml"
-
-
-def frames_written(part):
-    if not part.exists():
-        return 0
-    try:
-        with xr.open_dataset(part, lock=False) as ds:
-            return ds.sizes["time"]
-    except OSError:  # caught mid-write: try again
-        return 0
 
 
 def test_sigint_finishes_the_dataset_as_interrupted(tmp_path, monkeypatch):
@@ -61,14 +51,7 @@ def _run_args(out, *extra):
 
 
 def _stop_after_frames(out, sig, frames=5):
-    proc = subprocess.Popen(_run_args(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    part = out / "stretch.nc.part"
-    deadline = time.time() + 300
-    while frames_written(part) < frames and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    proc.send_signal(sig)
-    proc.communicate(timeout=120)
-    return proc.returncode
+    return signal_after_frames(_run_args(out), out / "stretch.nc.part", frames, sig)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
@@ -108,12 +91,7 @@ def test_a_stateful_integrator_resumes_bit_for_bit_from_a_sparser_checkpoint(tmp
     extra = ("--set", "time.integrator=kick_drift_kick", "--set", "output.checkpoint_every=0.03")
     full = subprocess.run(_run_args(tmp_path / "full", *extra), capture_output=True, text=True, timeout=300)
     assert full.returncode == 0, full.stderr
-    proc = subprocess.Popen(_run_args(tmp_path / "cut", *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    deadline = time.time() + 300
-    while frames_written(tmp_path / "cut" / "stretch.nc.part") < 8 and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGKILL)
-    proc.communicate(timeout=120)
+    signal_after_frames(_run_args(tmp_path / "cut", *extra), tmp_path / "cut" / "stretch.nc.part", 8, signal.SIGKILL)
     resumed = subprocess.run(_run_args(tmp_path / "cut", *extra, "--resume"), capture_output=True, text=True,
                              timeout=300)
     assert resumed.returncode == 0, resumed.stderr

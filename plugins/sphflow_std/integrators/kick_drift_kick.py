@@ -40,6 +40,11 @@ class KickDriftKick:
     def load_state(self, arrays):
         self.acc[:], self.drho[:], self.valid[:] = arrays["acc"], arrays["drho"], arrays["valid"]
 
+    def reset(self):
+        """The state was changed between steps (particle shifting): the next step starts from
+        fresh slopes, at one more right-hand side."""
+        self.valid[0] = 0
+
     def permute(self, order):
         self.acc[:] = self.acc[order]
         self.drho[:] = self.drho[order]

@@ -1,0 +1,69 @@
+"""Particle shifting between time steps: the fluid rows move, walls never do.
+
+The law is a plugin (``sphflow.shifting``, :class:`sphflow.plugin.Shifting`); its pair pass is
+compiled into the case's generated loop module (``#@if SHIFTING``), so it is loaded from
+numba's disk cache like the right-hand side, and a case without shifting compiles exactly the
+loop it had before. The pass reads the neighbour list of the right-hand side, brought up to
+date at the positions the step ended with.
+
+A free surface is refused: Fickian shifting pushes surface particles outwards (down the
+concentration gradient, out of the fluid) unless the normal component of the shift is removed
+there, which is not implemented. A fluid particle whose kernel sum (fluid and walls) falls below
+FREE_SURFACE_SUM marks a free surface: dummy walls and periodic seams fill the support, a flat
+free surface half fills it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .config import CaseError
+from .plugin import ShiftingContext
+from .rhs import RightHandSide
+from .scheme import Chosen
+
+# Kernel sum below which a fluid particle is taken to be at a free surface: 0.5 on a flat
+# surface, about 0.95 one spacing inside it at h/dx = 4/3, 1.00 next to a dummy wall or inside.
+FREE_SURFACE_SUM = 0.9
+
+
+class Shifter:
+    def __init__(self, rhs: RightHandSide, law: Chosen, dx: float):
+        self.rhs, self.law = rhs, law
+        dim, h, nf = rhs.phys.dim, rhs.phys.h, rhs.n_fluid
+        w = getattr(rhs.kernel.w, "py_func", rhs.kernel.w)
+        ctx = ShiftingContext(dim=dim, h=h, dx=dx, w_dx=w(dx / h, dim) / h**dim)
+        self.prm = np.asarray(law.plugin.parameters(ctx, law.opts), dtype=np.float64)
+        self.cap = float(law.plugin.max_shift(law.opts)) * dx
+        self.correct = bool(law.plugin.corrects(law.opts))
+        self.dr, self.conc = np.zeros((nf, dim)), np.zeros(nf)
+        rows = nf if self.correct else 1
+        self.gu, self.grho = np.zeros((rows, dim, dim)), np.zeros((rows, dim))
+
+    def displacement(self, x, v, rho, m, dt: float) -> np.ndarray:
+        """The shifts dr (n_fluid, dim) of the state (x, v, rho, m) of all particles for a step
+        dt, and the kernel sums ``conc``; nothing moves."""
+        r, nb, nf = self.rhs, self.rhs.neighbours, self.rhs.n_fluid
+        nb.update(x)
+        vf = v[:nf]
+        speed_max = float(np.sqrt(np.einsum("ij,ij->i", vf, vf).max())) if nf else 0.0
+        r.loop.shift_displacement(x, v, rho, m, r.phys.h, dt, speed_max, self.prm, self.cap, nf, nb.offsets, nb.nbr,
+                                  self.dr, self.conc)
+        return self.dr
+
+    def __call__(self, x, v, rho, m, dt: float) -> None:
+        """Shift the fluid rows of (x, v, rho) in place after a step of length dt."""
+        r, nb, nf = self.rhs, self.rhs.neighbours, self.rhs.n_fluid
+        self.displacement(x, v, rho, m, dt)
+        if self.correct:
+            r.loop.velocity_gradient(x, v, rho, m, r.phys.h, nf, nb.offsets, nb.nbr, self.gu)
+        r.loop.shift_apply(x, v, rho, m, r.phys.h, nf, nb.offsets, nb.nbr, self.dr, self.correct, self.gu, self.grho)
+
+    def refuse_free_surface(self, x, v, rho, m, where: str) -> None:
+        """CaseError if a fluid particle of the initial state lies at a free surface."""
+        self.displacement(x, v, rho, m, 0.0)
+        low = int(np.count_nonzero(self.conc < FREE_SURFACE_SUM))
+        if low:
+            raise CaseError(f"{where}key 'physics.shifting': '{self.law.name}' does not treat a free surface yet "
+                            f"(no removal of the shift's normal component there), and {low} fluid particles have a "
+                            f"kernel sum below {FREE_SURFACE_SUM} (smallest {self.conc.min():.3f}): the scene has one; "
+                            f"leave physics.shifting out")
