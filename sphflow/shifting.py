@@ -37,26 +37,24 @@ class Shifter:
         self.correct = bool(law.plugin.corrects(law.opts))
         self.dr, self.conc = np.zeros((nf, dim)), np.zeros(nf)
         rows = nf if self.correct else 1
-        self.gu, self.grho = np.zeros((rows, dim, dim)), np.zeros((rows, dim))
+        self.du, self.drho = np.zeros((rows, dim)), np.zeros(rows)
 
     def displacement(self, x, v, rho, m, dt: float) -> np.ndarray:
         """The shifts dr (n_fluid, dim) of the state (x, v, rho, m) of all particles for a step
-        dt, and the kernel sums ``conc``; nothing moves."""
+        dt, the kernel sums ``conc`` and, if the law corrects, the changes of u and rho; nothing
+        moves."""
         r, nb, nf = self.rhs, self.rhs.neighbours, self.rhs.n_fluid
         nb.update(x)
         vf = v[:nf]
         speed_max = float(np.sqrt(np.einsum("ij,ij->i", vf, vf).max())) if nf else 0.0
-        r.loop.shift_displacement(x, v, rho, m, r.phys.h, dt, speed_max, self.prm, self.cap, nf, nb.offsets, nb.nbr,
-                                  self.dr, self.conc)
+        r.loop.shift_displacement(x, v, rho, m, r.phys.h, dt, speed_max, self.prm, self.cap, nf, self.correct,
+                                  nb.offsets, nb.nbr, self.dr, self.du, self.drho, self.conc)
         return self.dr
 
     def __call__(self, x, v, rho, m, dt: float) -> None:
         """Shift the fluid rows of (x, v, rho) in place after a step of length dt."""
-        r, nb, nf = self.rhs, self.rhs.neighbours, self.rhs.n_fluid
         self.displacement(x, v, rho, m, dt)
-        if self.correct:
-            r.loop.velocity_gradient(x, v, rho, m, r.phys.h, nf, nb.offsets, nb.nbr, self.gu)
-        r.loop.shift_apply(x, v, rho, m, r.phys.h, nf, nb.offsets, nb.nbr, self.dr, self.correct, self.gu, self.grho)
+        self.rhs.loop.shift_apply(x, v, rho, self.rhs.n_fluid, self.correct, self.dr, self.du, self.drho)
 
     def refuse_free_surface(self, x, v, rho, m, where: str) -> None:
         """CaseError if a fluid particle of the initial state lies at a free surface."""

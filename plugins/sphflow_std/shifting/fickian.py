@@ -50,7 +50,7 @@ class FickianOptions(Options):
                                                                          "or |u_i| (Lind)")
     R: float = Field(0.5, ge=0, le=1, description="tensile weight R of [1 + R (W_ij / W(dx))^n] (Lind, Sun: 0.2); 0 "
                                                   "for plain grad C")
-    n: float = Field(4.0, ge=1, le=8, description="tensile exponent n")
+    n: int = Field(4, ge=1, le=8, description="tensile exponent n (whole: a product, not a pow, in the pair loop)")
     max_diffusion: float = Field(0.4, gt=0, le=0.5, description="largest D, in units of h^2 (stability of the pass)")
     max_shift: float = Field(0.1, gt=0, le=0.5, description="largest shift in one step, in units of dx")
     correct: bool = Field(True, description="carry u and rho to the shifted position to first order")
@@ -59,7 +59,10 @@ class FickianOptions(Options):
 @njit(cache=True)
 def pair(w, fr, vol_j, prm):
     # prm = (A h, speed is max, R, n, 1 / W(dx), max_diffusion h^2)
-    return vol_j * fr * (1.0 + prm[2] * (w * prm[4]) ** prm[3])
+    ratio, power = w * prm[4], 1.0
+    for _ in range(int(prm[3])):
+        power *= ratio
+    return vol_j * fr * (1.0 + prm[2] * power)
 
 
 @njit(cache=True)
