@@ -9,7 +9,8 @@ imported by their entry-point targets, writes it once under the cache folder and
 The template language is two line-level rules and one expression rule:
 ``#@if NAME`` / ``#@else`` / ``#@endif`` keep or drop lines; a line ending in ``#@each`` is
 repeated for each dimension with ``@k`` replaced by 0..dim-1 (``#@each_but_last``: 0..dim-2;
-``#@each_periodic``: the periodic axes only, with ``@L`` the period and ``@hL`` its half); ``@sum(e)`` becomes
+``#@each_periodic``: the periodic axes only, with ``@L`` the period and ``@hL`` its half; ``#@each_pair``: every
+(row, column) of a dim x dim matrix, ``@r`` and ``@c`` replaced); ``@sum(e)`` becomes
 ``(e_0 + e_1 + ...)`` and ``@any(e)`` becomes ``(e_0 or e_1 ...)``. The loop then keeps its vectors in scalar locals, as hand-written code.
 
 Each term of the scheme is a plugin imported by its entry-point target: kernel, equation of
@@ -85,6 +86,10 @@ def render(template: str, dim: int, flags: dict[str, bool], fields: dict[str, st
             body = line.rstrip()[: -len("#@each_periodic")].rstrip()
             out.extend(body.replace("@hL", repr(0.5 * period[k])).replace("@L", repr(period[k])).replace("@k", str(k))
                        for k in range(len(period)) if period[k] > 0)
+            continue
+        if line.rstrip().endswith("#@each_pair"):
+            body = line.rstrip()[: -len("#@each_pair")].rstrip()
+            out.extend(body.replace("@r", str(r)).replace("@c", str(c)) for r in range(dim) for c in range(dim))
             continue
         for tag, count in (("#@each_but_last", dim - 1), ("#@each", dim)):
             if line.rstrip().endswith(tag):

@@ -38,6 +38,7 @@ class Shifter:
         self.dr, self.conc = np.zeros((nf, dim)), np.zeros(nf)
         rows = nf if self.correct else 1
         self.du, self.drho = np.zeros((rows, dim)), np.zeros(rows)
+        self.lmat, self.linv = np.zeros((rows, dim, dim)), np.zeros((rows, dim, dim))
 
     def displacement(self, x, v, rho, m, dt: float) -> np.ndarray:
         """The shifts dr (n_fluid, dim) of the state (x, v, rho, m) of all particles for a step
@@ -48,7 +49,7 @@ class Shifter:
         vf = v[:nf]
         speed_max = float(np.sqrt(np.einsum("ij,ij->i", vf, vf).max())) if nf else 0.0
         r.loop.shift_displacement(x, v, rho, m, r.phys.h, dt, speed_max, self.prm, self.cap, nf, self.correct,
-                                  nb.offsets, nb.nbr, self.dr, self.du, self.drho, self.conc)
+                                  nb.offsets, nb.nbr, self.dr, self.du, self.drho, self.conc, self.lmat, self.linv)
         return self.dr
 
     def __call__(self, x, v, rho, m, dt: float) -> None:
