@@ -1,7 +1,8 @@
-# Taylor-Green vortex at Re = 100 (issue 14) with and without Fickian particle shifting
-# (delta+-SPH form: D = 4 h max|u| dt, tensile term R = 0.2, n = 4, first-order correction of
-# u and rho), MG and Morris at three resolutions: without shifting the lattice start disorders
-# from t ~ 0.15 s; with it the E_k error stays at the operators' lattice level.
+# Taylor-Green vortex at Re = 100 (issue 14) with and without Fickian particle shifting (the
+# fickian defaults: D = 8 h max|u| dt, tensile term R = 0.5, n = 4, first-order correction of u
+# and rho), MG and Morris at three resolutions: without shifting the lattice start disorders
+# from t ~ 0.15 s (E_k -0.38 to -0.95 at 1 s); with it E_k is within +1.3% (MG) and +1.8%
+# (Morris) of exact at 1 s at L/dx = 100. 12 runs, about 30 minutes on one loaded core.
 base: ../taylor_green.yaml
 grid:
   physics.viscous: [monaghan_gingold, morris]
