@@ -6,9 +6,8 @@ numba's disk cache like the right-hand side, and a case without shifting compile
 loop it had before. The pass reads the neighbour list of the right-hand side, brought up to
 date at the positions the step ended with.
 
-A free surface is refused: Fickian shifting pushes surface particles outwards (down the
-concentration gradient, out of the fluid) unless the normal component of the shift is removed
-there, which is not implemented. A fluid particle whose kernel sum (fluid and walls) falls below
+A free surface is refused: a shift down the concentration gradient pushes surface particles
+out of the fluid unless its normal component is removed there, which is not implemented. A fluid particle whose kernel sum (fluid and walls) falls below
 FREE_SURFACE_SUM marks a free surface: dummy walls and periodic seams fill the support, a flat
 free surface half fills it.
 """
@@ -21,12 +20,16 @@ from .plugin import ShiftingContext
 from .rhs import RightHandSide
 from .scheme import Chosen
 
-# Kernel sum below which a fluid particle is taken to be at a free surface: 0.5 on a flat
-# surface, about 0.95 one spacing inside it at h/dx = 4/3, 1.00 next to a dummy wall or inside.
-FREE_SURFACE_SUM = 0.9
+# Kernel sum below which a fluid particle is taken to be at a free surface. Measured at t = 0,
+# Gaussian, h/dx = 4/3: 0.51-0.71 on the surface row of the stretching square, 0.91-0.95 one
+# spacing inside it, 0.995 two inside; 1.000001 next to the dummy walls of the channel and the
+# cavity and in the periodic box.
+FREE_SURFACE_SUM = 0.8
 
 
 class Shifter:
+    """The shifting pass of a run: the law's parameters, its buffers, the loop's two functions."""
+
     def __init__(self, rhs: RightHandSide, law: Chosen, dx: float):
         self.rhs, self.law = rhs, law
         dim, h, nf = rhs.phys.dim, rhs.phys.h, rhs.n_fluid

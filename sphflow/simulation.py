@@ -89,7 +89,7 @@ class Simulation:
         if self.integrator.state() and not hasattr(self.integrator, "reset"):
             raise CaseError(f"{case.where('physics.shifting')}key 'physics.shifting': integrator "
                             f"'{model.integrator.name}' carries data across steps and has no reset(), so its state "
-                            f"would not follow the shifted particles; use rk4")
+                            f"would not follow the shifted particles; use one that carries nothing across steps")
         shifter = Shifter(self.rhs_fn, model.shifting, model.dx)
         shifter.refuse_free_surface(P.x, P.v, P.rho, P.m, case.where("physics.shifting"))
         return shifter

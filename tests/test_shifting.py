@@ -91,7 +91,7 @@ def test_walls_never_move_and_fluid_next_to_them_does():
 
 def test_a_free_surface_is_refused(tmp_path):
     err = refused(tmp_path, "cases/stretch.yaml", "physics.shifting=fickian", "discretization.resolution=20")
-    assert "does not treat a free surface" in err and "kernel sum below 0.9" in err
+    assert "does not treat a free surface" in err and "kernel sum below 0.8" in err
 
 
 def test_an_unknown_option_is_refused(tmp_path):
