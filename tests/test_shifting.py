@@ -140,3 +140,17 @@ def test_shifting_holds_the_taylor_green_decay_that_the_lattice_loses(tmp_path):
         with xr.open_dataset(res.stdout.strip().splitlines()[-1]) as ds:
             errors[shifting] = float(ds.kinetic_energy_error[-1])
     assert abs(errors["fickian"]) < 0.03 and errors["none"] < -0.25, errors
+
+
+@pytest.mark.slow
+def test_shifting_holds_the_decay_to_one_second_at_the_report_resolution(tmp_path):
+    """MG, L/dx = 50, t = 1 s (E_k down to 21% of its start): measured E_k error +0.0132 and L2
+    velocity error 0.0100 with frames every 0.05 s (unshifted -0.91 and 0.73), +0.0151 and 0.0102
+    with frames every 0.25 s (the step schedule alone moves E_k by 0.002); at L/dx = 100 +0.0133
+    and 0.0076. The bounds are the larger L/dx = 50 values plus their change to L/dx = 100 and the
+    schedule's spread, rounded up: 0.02 and 0.0125."""
+    res = sphflow("run", TG, "--out", tmp_path, "--set", "physics.shifting=fickian", "--set", "output.every=0.25")
+    assert res.returncode == 0, res.stderr
+    with xr.open_dataset(res.stdout.strip().splitlines()[-1]) as ds:
+        assert abs(float(ds.kinetic_energy_error[-1])) < 0.02
+        assert float(ds.velocity_error_l2[-1]) < 0.0125
