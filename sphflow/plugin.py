@@ -427,6 +427,7 @@ class Frame:
     acc_body: np.ndarray | None = None  # the body-force part of acc (None: no body force)
     elastic_energy: float = 0.0  # sum m e(rho) of the equation of state
     potential_energy: float | None = None  # sum m phi of the body forces (None: one has no potential)
+    start_energy: dict[str, float | None] = field(default_factory=dict)  # kinetic, elastic, potential at t = 0
     reference: dict[str, float] = field(default_factory=dict)
     reference_at: Callable[[float], dict[str, float]] | None = None  # the scene's, if it has one
     scene_field: Callable[[str, np.ndarray, float], np.ndarray] | None = None  # scene.<name>(opts, ctx, x, t)

@@ -79,6 +79,7 @@ class Simulation:
         self.period = np.array(model.period)
         pushed = _periodic_force_axes(self, model)
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
+        self.start_energy = self._energies_now()  # of the built state: a resumed run has the same
 
     def rhs(self, t: float, x: np.ndarray, v: np.ndarray, rho: np.ndarray):
         """The integrator's right-hand side. It advances the fluid rows of the particle arrays in
@@ -100,6 +101,7 @@ class Simulation:
             t=t, dim=P.dim, h=m.h, mu=m.mu, rho0=f.rho0, c0=f.c0,
             x=P.x[fl], v=P.v[fl], rho=P.rho[fl], m=P.m[fl], p=r.p[fl], acc=r.acc, acc_viscous=r.acc_viscous,
             drho=r.drho, acc_body=r.g[fl] if r.forces else None, elastic_energy=elastic, potential_energy=potential,
+            start_energy=self.start_energy,
             reference=self.reference, reference_at=self.reference_at, scene_field=self.scene_field,
             _gradient=self.velocity_gradient,
         )
@@ -126,16 +128,22 @@ class Simulation:
             return elastic, None
         return elastic, float(sum(np.sum(P.m[fl] * force.potential(P.x[fl], prm)) for force, prm in r.forces))
 
+    def _energies_now(self) -> dict[str, float | None]:
+        """The fluid's kinetic, elastic and potential energy now (potential None: no potential)."""
+        P = self.particles
+        fl = P.fluid
+        elastic, potential = self.energies()
+        return {"kinetic": float(0.5 * np.sum(P.m[fl, None] * P.v[fl] * P.v[fl])), "elastic": elastic,
+                "potential": potential}
+
     def mechanical_energy(self) -> float | None:
         """E_k + elastic + potential energy of the fluid, or None where the scheme does not keep
         it from rising: a force without a potential or along a periodic axis, or walls (their
         extrapolated pressure works on the fluid with no energy of their own to balance it)."""
-        P = self.particles
-        if P.n > P.n_fluid or not self.energy_checked:
+        if self.particles.n > self.particles.n_fluid or not self.energy_checked:
             return None
-        fl = P.fluid
-        elastic, potential = self.energies()
-        return float(0.5 * np.sum(P.m[fl, None] * P.v[fl] * P.v[fl]) + elastic + potential)
+        e = self._energies_now()
+        return float(e["kinetic"] + e["elastic"] + e["potential"])
 
     def default_checks(self, box: np.ndarray, dt0: float) -> list[Callback]:
         """The health checks every run has (health.py): the state after each step, the

@@ -1,5 +1,5 @@
 # The viscous standing wave at wave Reynolds numbers omega0 / (nu k^2) = 50, 500 and 5000, for MG
-# and Morris, at 20 and 40 particles per wavelength (80 as a separate, longer run).
+# and Morris, at 20 and 40 particles per wavelength (80: standing_wave_fine.yaml, a longer run).
 base: ../standing_wave.yaml
 grid:
   physics.viscous: [monaghan_gingold, morris]

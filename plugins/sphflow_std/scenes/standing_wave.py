@@ -9,7 +9,9 @@ velocity u = grad phi, phi = (a omega / (k sinh kh)) cosh k(y + h) cos kx, so th
 then rises as a sin(omega t) cos kx. The mechanical energy relative to rest (the flat start)
 decays as exp(-rate t) with the exact linear rate of ``standing_wave_reference.StandingWave``
 (its first-order value is Lamb's 4 nu k^2, plus the bottom Stokes layer for a no-slip bottom).
+``reference_at`` gives the exact damped normal mode's E(t)/E(0), its 2-omega oscillation included.
 """
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
@@ -30,9 +32,15 @@ class WaveOptions(Options):
     wall_layers: int | None = Field(None, ge=1, description="wall particle layers; default: as many as the kernel needs")
 
 
+@lru_cache(maxsize=16)
+def _linear_wave(wavelength, depth, g, nu, bottom):
+    return LinearWave(wavelength, depth, g, nu, bottom)
+
+
 class StandingWave:
     name = "standing_wave"
     options = WaveOptions
+    reference_source = "exact: the linear damped normal mode (standing_wave_reference), released flat"
 
     def dim(self, opts):
         return 2
@@ -63,7 +71,7 @@ class StandingWave:
         return {"dummy_wall": {"slip": opts.bottom}}
 
     def linear_wave(self, opts, nu):
-        return LinearWave(opts.wavelength, opts.depth, opts.g, nu, opts.bottom)
+        return _linear_wave(opts.wavelength, opts.depth, opts.g, nu, opts.bottom)
 
     def mode_shape(self, opts, ctx, x, t):
         """The linear mode's velocity shape at the phase of its largest speed (amplitude 1 at
@@ -87,6 +95,12 @@ class StandingWave:
         bottom = SetState("wall", wx, np.zeros_like(wx), wall_rho, wall_rho * dx**2, normal=normal)
         return InitialState(x=x, v=v, rho=rho, m=rho * dx * dx, dx=dx, walls={"bottom": bottom})
 
+    def reference_at(self, opts, ctx, t):
+        """The exact linear mode released with a flat surface: its E(t)/E(0) (mechanical energy
+        relative to rest) and its oscillator energy in the mode shape over that at t = 0."""
+        wave = self.linear_wave(opts, ctx.nu)
+        return {"mechanical_energy_ratio": float(wave.energy_ratio(t)), "mode_energy_ratio": float(wave.mode_energy_ratio(t))}
+
     def reference(self, opts, ctx):
         wave = self.linear_wave(opts, ctx.nu)
         k = 2.0 * np.pi / opts.wavelength
@@ -95,6 +109,7 @@ class StandingWave:
             "lamb_energy_rate": wave.lamb_energy_rate,
             "first_order_energy_rate": wave.first_order_energy_rate,
             "frequency": wave.frequency,
+            "mode_amplitude_0": opts.amplitude * wave.omega0,  # the start's projection on mode_shape
             "wave_reynolds": wave.omega0 / (ctx.nu * k * k),
         }
 

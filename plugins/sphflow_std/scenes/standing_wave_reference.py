@@ -20,6 +20,14 @@ Exact (all orders in ν): ``mode()`` solves the linearised Navier-Stokes problem
 a vortical part decaying from each boundary) for s by a complex secant iteration that starts
 from the first-order value. The first-order rate misses it by O(√(νk²/ω)) relative: 16% at
 νk²/ω = 0.05, 1.6% at 5e-4 (deep water).
+
+Energy history: the mode's real field Re[q e^{st}] has the energy e^{2 Re(s) t} (E0 + Re(E2 e^{2st'}))
+with t' the imaginary part's phase, so it oscillates at twice the frequency about the envelope, by
+about rate/(2ω) relative. ``energy_ratio(t)`` is E(t)/E(0) of the mode with η = 0 at t = 0 (the
+phase of a wave released flat at its largest speed), from the null vector of the determinant;
+its power balance dE/dt = −2μ∫D:D is checked on its own fields. ``mode_energy_ratio(t)`` is the
+same mode's energy as an oscillator in the inviscid mode shape (what a particle run can measure
+without its acoustic energy).
 """
 from functools import cached_property
 
@@ -57,8 +65,8 @@ class StandingWave:
         """The energy decay rate to first order in the boundary layers."""
         return self.lamb_energy_rate + self.bottom_layer_energy_rate
 
-    def dispersion(self, s):
-        """Determinant of the linearised free-surface problem at growth rate s (zero at a mode).
+    def _matrix(self, s):
+        """The linearised free-surface problem at growth rate s, acting on (a1, a2, b_s, b_b, H).
 
         Unknowns (φ = (a1 cosh kY/cosh kh + a2 sinh kY/cosh kh) cos kx, ψ = (b_s e^{m(Y−h)} +
         b_b e^{−mY}) sin kx, η = H cos kx; Y = y + h, u = φ_x + ψ_y, v = φ_y − ψ_x, m² = k² + s/ν):
@@ -79,7 +87,11 @@ class StandingWave:
             [-2 * k * k * t, -2 * k * k, m * m + k * k, (m * m + k * k) * e, 0.0],  # u_y + v_x = 0
             [s + 2 * nu * k * k, (s + 2 * nu * k * k) * t, -2 * nu * k * m, 2 * nu * k * m * e, g],  # p = ρgη + 2μv_y
         ]
-        return np.linalg.det(np.array(bottom + surface, dtype=complex))
+        return np.array(bottom + surface, dtype=complex)
+
+    def dispersion(self, s):
+        """Determinant of the linearised free-surface problem at growth rate s (zero at a mode)."""
+        return np.linalg.det(self._matrix(s))
 
     @cached_property
     def mode(self):
@@ -100,6 +112,60 @@ class StandingWave:
         """Im s, the damped angular frequency."""
         return self.mode.imag
 
+    @cached_property
+    def _profiles(self):
+        """The mode's complex profiles on Gauss points: (Y, weights, U, V, U', V', H), with
+        u = U(Y) sin kx, v = V(Y) cos kx, η = H cos kx, scaled so that η = 0 at t = 0."""
+        k, h, s = self.k, self.h, self.mode
+        m = np.sqrt(k * k + s / self.nu + 0j)
+        a1, a2, bs, bb, H = np.linalg.svd(self._matrix(s))[2][-1].conj()  # null vector
+        layer = min(20.0 / abs(m.real), h / 3)  # the vortical parts live within a few 1/Re(m)
+        Y, w = _gauss([0.0, layer, h - layer, h], 64)
+        ch, sh = np.cosh(k * Y) / np.cosh(k * h), np.sinh(k * Y) / np.cosh(k * h)
+        es, eb = np.exp(m * (Y - h)), np.exp(-m * Y)
+        phi, dphi, ddphi = a1 * ch + a2 * sh, k * (a1 * sh + a2 * ch), k * k * (a1 * ch + a2 * sh)
+        psi, dpsi, ddpsi = bs * es + bb * eb, m * (bs * es - bb * eb), m * m * (bs * es + bb * eb)
+        U, V = -k * phi + dpsi, dphi - k * psi
+        dU, dV = -k * dphi + ddpsi, ddphi - k * dpsi
+        c = 1j / H  # the phase with Re(c H) = 0: a flat surface at t = 0
+        return Y, w, c * U, c * V, c * dU, c * dV, c * H
+
+    def _quadratic(self, hermitian):
+        """Per wavelength over ρλ/8: (∫|U|² + |V|² dY + g|H|², 2∫k²|U|² + |V'|² + |U' − kV|²/2 dY ν)
+        or the same without the conjugates (the parts that oscillate at 2ω)."""
+        Y, w, U, V, dU, dV, H = self._profiles
+        q = (lambda z: np.abs(z) ** 2) if hermitian else (lambda z: z * z)
+        energy = np.sum(w * (q(U) + q(V))) + self.g * q(H)
+        dissipation = 4.0 * self.nu * np.sum(w * (self.k**2 * q(U) + q(dV) + 0.5 * q(dU - self.k * V)))
+        return energy, dissipation
+
+    def energy_ratio(self, t):
+        """E(t)/E(0) of the mode released flat (η = 0 at t = 0), its 2ω oscillation included."""
+        (e0, _), (e2, _) = self._quadratic(True), self._quadratic(False)
+        t, s = np.asarray(t, dtype=float), self.mode
+        return np.exp(2 * s.real * t) * (e0 + np.real(e2 * np.exp(2j * s.imag * t))) / (e0 + e2.real)
+
+    def mode_energy_ratio(self, t):
+        """(B² + (dB/dt)²/ω²)/B(0)² of the mode released flat, ω = Im s, where B is its velocity's
+        projection on the inviscid shape (−cosh kY sin kx, sinh kY cos kx): the oscillator energy
+        of the velocity and acceleration in that shape, which the ``wave_energy`` diagnostic
+        measures on the particles."""
+        Y, w, U, V, _, _, _ = self._profiles
+        su, sv = -np.cosh(self.k * Y), np.sinh(self.k * Y)
+        p, s = np.sum(w * (U * su + V * sv)) / np.sum(w * (su * su + sv * sv)), self.mode
+        z = p * np.exp(s * np.asarray(t, dtype=float))
+        return (np.real(z) ** 2 + (np.real(s * z) / s.imag) ** 2) / p.real**2
+
     def energy_envelope(self, t, energy0):
         """energy0 e^{−rate t}, the mode's mechanical energy averaged over its oscillation."""
         return energy0 * np.exp(-self.energy_decay_rate * np.asarray(t, dtype=float))
+
+
+def _gauss(edges, n):
+    """Gauss-Legendre points and weights, n on each interval between consecutive edges."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    pts, wts = [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        pts.append(0.5 * (b - a) * x + 0.5 * (b + a))
+        wts.append(0.5 * (b - a) * w)
+    return np.concatenate(pts), np.concatenate(wts)
