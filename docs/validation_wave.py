@@ -21,13 +21,12 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 import yaml
-from scipy import optimize
 
-from sphflow.analysis.decay import fit_decay
+from sphflow.analysis.decay import fit_decay, fit_energy_decay
 
 START = 0.4  # s: after the start-up of the initial-value problem
 BASE = {"c0": 22.15, "cfl": 0.5, "integrator": "rk4", "diffusion": None, "amplitude": 0.005, "layers": None,
-        "bottom": "no_slip", "depth": 0.5}
+        "bottom": "no_slip", "depth": 0.5, "t_end": 4.0}
 
 
 def runs(folders):
@@ -50,20 +49,9 @@ def setting(case):
            "integrator": case["time"]["integrator"] if isinstance(case["time"]["integrator"], str)
            else case["time"]["integrator"]["name"], "diffusion": dd["name"] if isinstance(dd, dict) else dd,
            "amplitude": case["scene"].get("amplitude", 0.005), "layers": case["scene"].get("wall_layers"),
-           "bottom": case["scene"].get("bottom", "no_slip"), "depth": case["scene"].get("depth", 0.5)}
+           "bottom": case["scene"].get("bottom", "no_slip"), "depth": case["scene"].get("depth", 0.5),
+           "t_end": case["time"]["t_end"]}
     return ", ".join(f"{k} {v}" for k, v in now.items() if v != BASE[k]) or "-"
-
-
-def energy_rate(t, e, omega):
-    """rate of E0 exp(-rate t) (1 + alpha cos 2wt + beta sin 2wt) fitted to e(t), t >= START."""
-    keep = (t >= START) & np.isfinite(e)
-    t, e = t[keep], e[keep]
-
-    def model(tt, e0, rate, a, b):
-        return e0 * np.exp(-rate * tt) * (1 + a * np.cos(2 * omega * tt) + b * np.sin(2 * omega * tt))
-
-    p, _ = optimize.curve_fit(model, t, e, p0=(e[0], 0.0, 0.0, 0.0), maxfev=20000)
-    return float(p[1])
 
 
 def fits(ds):
@@ -71,7 +59,7 @@ def fits(ds):
     mode = fit_decay(t, ds.mode_amplitude.values, omega, start=START)
     out = {"exact": exact, "mode": mode.rate, "residual": mode.residual, "omega": mode.omega / omega}
     for name in ("mode_energy", "wave_energy"):
-        out[name] = energy_rate(t, ds[name].values, omega) if name in ds else float("nan")
+        out[name] = fit_energy_decay(t, ds[name].values, omega, start=START) if name in ds else float("nan")
     return out
 
 
@@ -95,26 +83,37 @@ def rate_table(found):
 
 
 def pivot(found):
-    """Operator x Re x resolution of the base setting and h/dx = 4/3: the B(t) fit over exact."""
+    """Operator x Re x resolution of the base setting and h/dx = 4/3: the B(t) fit over exact,
+    its excess over exact, and Morris over MG."""
     cells = {}
     for case, ds in found:
         v, re, what, hdx, res = label(case, ds)
         if what == "-" and abs(hdx - 4 / 3) < 1e-9:
-            cells[v, re, res] = fits(ds)["mode"] / float(ds.attrs["reference_energy_decay_rate"])
+            cells[v, re, res] = (fits(ds)["mode"], float(ds.attrs["reference_energy_decay_rate"]))
     resolutions = sorted({k[2] for k in cells})
-    print("\n### Measured over exact energy decay rate (B(t) fit), h/dx = 4/3, base setting\n")
-    print("| operator | Re_w | " + " | ".join(f"lambda/dx = {r}" for r in resolutions) + " |")
-    print("|---|---|" + "---|" * len(resolutions))
-    for v, re in sorted({k[:2] for k in cells}):
-        print(f"| {v} | {re} | " + " | ".join(f"{cells[v, re, r]:.3f}" if (v, re, r) in cells else "-"
-                                            for r in resolutions) + " |")
-    print("\n### Morris over MG (B(t) fit)\n")
-    print("| Re_w | " + " | ".join(f"lambda/dx = {r}" for r in resolutions) + " |")
-    print("|---|" + "---|" * len(resolutions))
-    for re in sorted({k[1] for k in cells}):
-        ratio = [cells[("morris", re, r)] / cells[("monaghan_gingold", re, r)]
-                 if ("morris", re, r) in cells and ("monaghan_gingold", re, r) in cells else None for r in resolutions]
-        print(f"| {re} | " + " | ".join("-" if x is None else f"{x:.3f}" for x in ratio) + " |")
+    head = " | ".join(f"lambda/dx = {r}" for r in resolutions)
+
+    def table(title, rows, cell):
+        print(f"\n### {title}\n")
+        print(f"| operator | Re_w | {head} |")
+        print("|---|---|" + "---|" * len(resolutions))
+        for v, re in rows:
+            print(f"| {v} | {re} | " + " | ".join(cell(v, re, r) for r in resolutions) + " |")
+
+    def get(v, re, r, f):
+        return f(*cells[v, re, r]) if (v, re, r) in cells else None
+
+    rows = sorted({k[:2] for k in cells})
+    table("Measured over exact energy decay rate (B(t) fit after 0.4 s), h/dx = 4/3", rows,
+          lambda v, re, r: "-" if get(v, re, r, lambda m, e: m) is None else f"{get(v, re, r, lambda m, e: m / e):.3f}")
+    table("Measured minus exact energy decay rate [1/s]", rows,
+          lambda v, re, r: "-" if get(v, re, r, lambda m, e: m) is None else f"{get(v, re, r, lambda m, e: m - e):+.4f}")
+
+    def ratio(v, re, r):
+        mg, morris = get("monaghan_gingold", re, r, lambda m, e: m), get("morris", re, r, lambda m, e: m)
+        return "-" if mg is None or morris is None else f"{morris / mg:.3f}"
+
+    table("Morris over MG (B(t) fit)", sorted({("morris / MG", k[1]) for k in cells}), ratio)
 
 
 def main():

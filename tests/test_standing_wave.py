@@ -24,32 +24,65 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.analysis.decay import fit_decay
+from sphflow.analysis.decay import fit_decay, fit_energy_decay
 from support import sphflow
 
 CASE = "cases/standing_wave.yaml"
 NU_RE50 = "3.96994e-3"
+NU_RE5000 = "3.96994e-5"
 
 
-def decay(tmp_path, viscous):
-    res = sphflow("run", CASE, "--out", tmp_path, "--set", "discretization.resolution=20", "--set",
-                  f"fluid.nu={NU_RE50}", "--set", f"physics.viscous={viscous}", "--set", "time.t_end=2.0",
-                  "--set", f"name={viscous}")
+def decay(tmp_path, viscous, resolution=20, nu=NU_RE50, t_end=2.0):
+    """(B(t) fit rate, mode-energy fit rate, exact rate) of one run; the two fits must agree."""
+    res = sphflow("run", CASE, "--out", tmp_path, "--set", f"discretization.resolution={resolution}", "--set",
+                  f"fluid.nu={nu}", "--set", f"physics.viscous={viscous}", "--set", f"time.t_end={t_end}",
+                  "--set", f"name={viscous}{resolution}")
     assert res.returncode == 0, res.stderr
     with xr.open_dataset(res.stdout.strip().splitlines()[-1]) as ds:
         assert ds.attrs["status"] == "completed"
-        assert ds.attrs["reference_wave_reynolds"] == pytest.approx(50.0, rel=1e-4)
-        fit = fit_decay(ds.time.values, ds.mode_amplitude.values, ds.attrs["reference_frequency"], start=0.4)
+        omega = ds.attrs["reference_frequency"]
+        fit = fit_decay(ds.time.values, ds.mode_amplitude.values, omega, start=0.4)
         assert fit.residual < 0.02  # a clean damped oscillation
-        assert fit.omega == pytest.approx(ds.attrs["reference_frequency"], rel=0.01)
-        return fit.rate, ds.attrs["reference_energy_decay_rate"]
+        assert fit.omega == pytest.approx(omega, rel=0.01)
+        energy = fit_energy_decay(ds.time.values, ds.mode_energy.values, omega, start=0.4)
+        assert ds.mode_energy_error.attrs["error_of"]
+        return fit.rate, energy, ds.attrs["reference_energy_decay_rate"]
 
 
 def test_mg_dissipates_the_wave_at_the_exact_rate_and_morris_at_about_half(tmp_path):
-    mg, exact = decay(tmp_path, "monaghan_gingold")
-    morris, _ = decay(tmp_path, "morris")
+    mg, mg_energy, exact = decay(tmp_path, "monaghan_gingold")
+    morris, morris_energy, _ = decay(tmp_path, "morris")
     assert mg / exact == pytest.approx(1.0, abs=0.15)
     assert morris / mg == pytest.approx(0.55, abs=0.05)
+    # the mode energy (velocity and acceleration on the mode shape) decays as B^2 does: 0.2-0.4% apart measured
+    assert mg_energy == pytest.approx(mg, rel=0.02) and morris_energy == pytest.approx(morris, rel=0.02)
+
+
+@pytest.mark.slow
+def test_the_claim_holds_at_forty_particles_per_wavelength(tmp_path):
+    """lambda/dx = 40, Re_w 50, t_end 4 s as in cases/sweeps/standing_wave.yaml (measured: MG 1.120,
+    Morris / MG 0.551; 26 and 45 s): the bounds of the fast test hold at the finer resolution."""
+    mg, _, exact = decay(tmp_path, "monaghan_gingold", resolution=40, t_end=4.0)
+    morris, _, _ = decay(tmp_path, "morris", resolution=40, t_end=4.0)
+    assert mg / exact == pytest.approx(1.0, abs=0.15)
+    assert morris / mg == pytest.approx(0.55, abs=0.05)
+
+
+@pytest.mark.slow
+def test_extra_decay_at_forty_particles_per_wavelength(tmp_path):
+    """Regression guard, pinned from sphflow's own output (the open anomaly of docs: not a
+    reference): at Re_w 5000 MG's rate exceeds the exact one by 0.0048 1/s at lambda/dx = 20 and
+    by 0.053 1/s at 40 (t_end 4 s, fit after 0.4 s). Fails when the cause is fixed or worsened."""
+    coarse, _, exact = decay(tmp_path, "monaghan_gingold", resolution=20, nu=NU_RE5000, t_end=4.0)
+    fine, _, _ = decay(tmp_path, "monaghan_gingold", resolution=40, nu=NU_RE5000, t_end=4.0)
+    assert abs(coarse - exact) < 0.015
+    assert 0.035 < fine - exact < 0.075
+
+
+def test_fit_energy_decay_recovers_a_known_rate_under_its_oscillation():
+    t = np.linspace(0.0, 4.0, 201)
+    e = 0.06 * np.exp(-0.3 * t) * (1 + 0.04 * np.sin(2 * 7.8 * t + 0.5)) * (1 + 1e-4 * np.sin(60 * t))
+    assert fit_energy_decay(t, e, omega=7.8, start=0.4) == pytest.approx(0.3, rel=1e-3)
 
 
 def test_fit_decay_recovers_a_known_oscillation():

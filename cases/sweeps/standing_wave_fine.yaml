@@ -1,9 +1,8 @@
-# The standing wave at 80 particles per wavelength (3,840 particles, about 10 min a run on one
-# core), for MG and Morris at wave Reynolds numbers 50, 500 and 5000: the third resolution of
-# standing_wave.yaml.
+# The standing wave at 80 particles per wavelength (3,840 particles, 4-10 min a run on one core),
+# the third resolution of standing_wave.yaml: wave Reynolds number 500 first, then 50 and 5000.
 base: ../standing_wave.yaml
 grid:
-  physics.viscous: [monaghan_gingold, morris]
   fluid.nu: [3.96994e-4, 3.96994e-3, 3.96994e-5]
+  physics.viscous: [monaghan_gingold, morris]
 set:
   discretization.resolution: 80
