@@ -72,3 +72,34 @@ def test_wave_energy_on_a_synthetic_frame():
     assert out["wave_energy"] == pytest.approx(ek + 0.015, rel=1e-12)
     assert out["wave_energy_error"] == pytest.approx(expected, rel=1e-12)
     assert DIAGNOSTIC.variables(2, None)["mode_energy_error"].error_of
+
+
+def test_a_resumed_wave_measures_from_the_same_start(tmp_path, monkeypatch):
+    """The start energies come from the built state, not from the first frame of this process:
+    a run stopped by SIGTERM and resumed from its checkpoint records the same wave_energy and
+    mode_energy, to the last bit, as a run never stopped."""
+    import signal
+    import subprocess
+    import time
+
+    import xarray as xr
+    from support import SPHFLOW
+
+    monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
+
+    def args(out, *extra):
+        return [str(SPHFLOW), "run", "cases/standing_wave.yaml", "--out", str(out), "--set", "discretization.resolution=20",
+                "--set", "time.t_end=0.2", "--set", "output.every=0.02", "--set", "output.checkpoint_every=0.04", *extra]
+
+    assert subprocess.run(args(tmp_path / "full"), capture_output=True, text=True, timeout=300).returncode == 0
+    proc = subprocess.Popen(args(tmp_path / "cut"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    checkpoint, deadline = tmp_path / "cut" / "standing_wave.ckpt.npz", time.time() + 300
+    while not checkpoint.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.communicate(timeout=120) and proc.returncode == 130
+    resumed = subprocess.run(args(tmp_path / "cut", "--resume"), capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    with xr.open_dataset(tmp_path / "full" / "standing_wave.nc") as a, xr.open_dataset(tmp_path / "cut" / "standing_wave.nc") as b:
+        for name in ("wave_energy", "wave_energy_error", "mode_energy", "mode_energy_error"):
+            np.testing.assert_array_equal(a[name].values, b[name].values)
