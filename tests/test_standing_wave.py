@@ -7,18 +7,19 @@ the continuum: MG's energy decay rate equals the exact linear rate (standing_wav
 checked on its own against Lamb's art. 349 and a Chebyshev solve), Morris's is about half of it
 (0.515 with the no-slip bottom layer's share at kh = pi, where both operators see a shear).
 
-Measured at wave Reynolds number 50 (cases/sweeps/standing_wave.yaml, rate fitted to the mode
-amplitude after t = 0.4 s):
+Measured at wave Reynolds number 50 (rate fitted to the mode amplitude after t = 0.4 s; t_end
+2 s as in the test below, and in brackets the 4 s runs of cases/sweeps/standing_wave.yaml):
 
-    lambda/dx      MG / exact   Morris / exact   Morris / MG
-    20             0.956        0.534            0.558
-    40             1.108        0.610            0.551
+    lambda/dx      MG / exact      Morris / exact   Morris / MG
+    20             0.956 (0.970)   0.534 (0.538)    0.558 (0.554)
+    40             1.108 (1.120)   0.610 (0.618)    0.551 (0.551)
 
 The ratio Morris / MG is resolved (0.558, 0.551) and 7% above the continuum's 0.515; MG / exact
-is not yet converged between 20 and 40 (the finer run dissipates more: at Re = 500 and 5000 an
-extra decay of about 0.04-0.06 1/s appears at lambda/dx = 40 that is absent at 20, an open
-question recorded in the issue). The bounds below hold both resolutions' values: MG within 15%
-of the exact rate, Morris / MG within 0.05 of 0.55.
+is not converged between 20 and 40: with h/dx = 4/3 the finer runs lose an extra 0.04-0.07 1/s
+at every Re (also at lambda/dx = 80), which goes into particle rows sliding against each other
+(a lattice mode, not viscous: docs, the standing wave's anomaly; test_extra_decay_... below
+guards it). The bounds below hold both resolutions' values: MG within 15% of the exact rate,
+Morris / MG within 0.05 of 0.55.
 """
 import numpy as np
 import pytest
