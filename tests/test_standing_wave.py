@@ -14,7 +14,7 @@ Measured at wave Reynolds number 50 (rate fitted to the mode amplitude after t =
     20             0.979 (0.970)   0.546 (0.538)    0.558 (0.554)
     40             1.082 (1.120)   0.595 (0.618)    0.550 (0.551)
 
-(main at b534df5 gives the same 2 s values to the last bit; the 0.956, 0.534, 1.108, 0.610 this
+(main at b534df5 gives the same MG run at 20 to the last bit; the 0.956, 0.534, 1.108, 0.610 this
 table had before were not reproduced there.) The ratio Morris / MG is resolved (0.558, 0.550) and 7% above the continuum's 0.515; MG / exact
 is not converged between 20 and 40: with h/dx = 4/3 the finer runs lose an extra 0.04-0.07 1/s
 at every Re (also at lambda/dx = 80), which goes into particle rows sliding against each other
