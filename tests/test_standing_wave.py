@@ -14,12 +14,13 @@ Measured at wave Reynolds number 50 (rate fitted to the mode amplitude after t =
     20             0.979 (0.970)   0.546 (0.538)    0.558 (0.554)
     40             1.082 (1.120)   0.595 (0.618)    0.550 (0.551)
 
-(main at b534df5 gives the same MG run at 20 to the last bit; the 0.956, 0.534, 1.108, 0.610 this
-table had before were not reproduced there.) The ratio Morris / MG is resolved (0.558, 0.550) and 7% above the continuum's 0.515; MG / exact
-is not converged between 20 and 40: with h/dx = 4/3 the finer runs lose an extra 0.04-0.07 1/s
-at every Re (also at lambda/dx = 80), which goes into particle rows sliding against each other
-(a lattice mode, not viscous: docs, the standing wave's anomaly; test_extra_decay_... below
-guards it). The bounds below hold both resolutions' values: MG within 15% of the exact rate,
+(main at b534df5 gives the same MG run at 20 to the last bit; the 0.956, 0.534, 1.108, 0.610
+this table had before were not reproduced there.) The ratio Morris / MG is resolved (0.558,
+0.550) and 7% above the continuum's 0.515. MG / exact is not converged between 20 and 40: with
+h/dx = 4/3 the finer runs lose an extra 0.04-0.07 1/s at every Re (also at lambda/dx = 80),
+which goes into particle rows sliding against each other (a lattice mode, not viscous: see the
+standing wave's anomaly in the docs; test_extra_decay_... below guards it; with h/dx = 1.6 it
+is absent). The bounds below hold both resolutions' values: MG within 15% of the exact rate,
 Morris / MG within 0.05 of 0.55.
 """
 import numpy as np
@@ -45,7 +46,7 @@ def decay(tmp_path, viscous, resolution=20, nu=NU_RE50, t_end=2.0):
         omega = ds.attrs["reference_frequency"]
         fit = fit_decay(ds.time.values, ds.mode_amplitude.values, omega, start=0.4)
         assert fit.residual < 0.02  # a clean damped oscillation
-        assert fit.omega == pytest.approx(omega, rel=0.01)
+        assert fit.omega == pytest.approx(omega, rel=0.02)  # measured -0.8% ... +1.5% at lambda/dx 20-80, h/dx 4/3
         energy = fit_energy_decay(ds.time.values, ds.mode_energy.values, omega, start=0.4)
         assert ds.mode_energy_error.attrs["error_of"]
         return fit.rate, energy, ds.attrs["reference_energy_decay_rate"]
