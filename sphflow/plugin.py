@@ -22,6 +22,8 @@ __all__ = [
     "EquationOfState",
     "EosContext",
     "DensityDiffusion",
+    "Shifting",
+    "ShiftingContext",
     "Boundary",
     "Domain",
     "SetState",
@@ -36,6 +38,8 @@ __all__ = [
     "Diagnostic",
     "Frame",
     "Variable",
+    "BUDGET_TERMS",
+    "budget_rates",
     "Options",
     "energy_units",
     "power_units",
@@ -131,6 +135,46 @@ class DensityDiffusion:
     pair: Callable[[float, float, float, float], float]
     coefficient: Callable[[Any, Any], float]
     needs_gradient: bool = False
+    options: type[Options] = Options
+    reference: str = ""
+
+
+# --------------------------------------------------------------------------------------------
+# particle shifting
+
+
+@dataclass(frozen=True)
+class ShiftingContext:
+    """What a shifting law's ``parameters`` may depend on; fixed for a run."""
+
+    dim: int
+    h: float
+    dx: float  # the initial lattice spacing
+    w_dx: float  # W(dx), the kernel at one spacing (the reference of a tensile term)
+
+
+@dataclass(frozen=True)
+class Shifting:
+    """A particle regularisation applied after every completed time step, to the fluid only.
+
+    The core moves each fluid particle by dr_i = -D_i G_i with
+    G_i = sum_j ``pair(W_ij, fr, V_j, prm)`` r_ij over every neighbour j (fluid and walls;
+    walls never move), D_i = ``coefficient(|u_i|, max |u|, dt, prm)``, and |dr_i| capped at
+    ``max_shift(opts)`` dx. All dr_i are computed before any particle moves. If
+    ``corrects(opts)``, u_i and rho_i are carried to the new position to first order,
+    u_i += (grad u)_i dr_i, rho_i += (grad rho)_i . dr_i, with the renormalised gradients over
+    fluid neighbours (exact for linear fields). ``pair`` and ``coefficient`` are numba
+    functions (``cache=True``) the generated loop imports by target; fr = (dW/dr)/r < 0, so
+    grad_i W_ij = fr r_ij. ``parameters(ctx, opts)`` (ctx a :class:`ShiftingContext`) is the
+    float64 array ``prm``.
+    """
+
+    name: str
+    pair: Callable[[float, float, float, np.ndarray], float]
+    coefficient: Callable[[float, float, float, np.ndarray], float]
+    parameters: Callable[[ShiftingContext, Any], np.ndarray]
+    max_shift: Callable[[Any], float]  # largest |dr| per step, in units of dx
+    corrects: Callable[[Any], bool]  # the first-order correction of u and rho
     options: type[Options] = Options
     reference: str = ""
 
@@ -400,12 +444,43 @@ class Integrator(Protocol):
 # diagnostics
 
 
+BUDGET_TERMS = ("viscous_power_fluid", "wall_viscous_power", "wall_pressure_power", "wall_elastic_rate",
+                "diffusion_elastic_rate", "body_power")
+
+
+def budget_rates(m, v, p, rho, acc_viscous, acc_body=None, acc_wall_pressure=None, acc_wall_viscous=None,
+                 drho_wall=None, drho_diffusion=None) -> np.ndarray:
+    """The terms of d(E_k + E_el)/dt in the order of BUDGET_TERMS (a part that is None is 0).
+
+    With the pressure term -(1/rho_i) sum_j (p_i + p_j) V_j grad_i W_ij and the continuity rate
+    rho_i sum_j V_j u_ij . grad_i W_ij over the same pairs, a fluid-fluid pair's pressure power
+    and elastic rate sum m (p / rho^2) drho cancel (swap i and j in either double sum), so these
+    are all of it: fluid-pair viscous power, the wall pairs' viscous and pressure power and
+    elastic rate (continuity with the wall's own velocity), density diffusion's elastic rate,
+    the body forces' power."""
+    def power(acc):
+        return 0.0 if acc is None else float(np.sum(m[:, None] * v * acc))
+
+    def elastic(drho):
+        return 0.0 if drho is None else float(np.sum(m * p / rho**2 * drho))
+
+    wall_viscous = power(acc_wall_viscous)
+    return np.array([power(acc_viscous) - wall_viscous, wall_viscous, power(acc_wall_pressure), elastic(drho_wall),
+                     elastic(drho_diffusion), power(acc_body)])
+
+
 @dataclass
 class Frame:
     """The state at an output time, with the accelerations of its right-hand side.
 
     ``acc`` is the total acceleration, ``acc_viscous`` its viscous part, ``acc_body`` its
-    body-force part, ``drho`` dρ/dt; all of the fluid particles only.
+    body-force part, ``drho`` dρ/dt; all of the fluid particles only. For the energy budget:
+    ``acc_wall_pressure`` and ``acc_wall_viscous`` are the parts of acc from the fluid-wall
+    pairs (the latter also inside acc_viscous), ``drho_wall`` the fluid-wall pairs' part of
+    drho, ``drho_diffusion`` density diffusion's part (None where the case has no walls, or no
+    diffusion).
+    ``rate_integrals`` are the BUDGET_TERMS integrated over every step of the run from t = 0,
+    kept only for a diagnostic that declares ``step_integrals = True``.
     ``velocity_gradient()`` gives the renormalised SPH gradient (N, dim, dim), exact for
     linear fields even at a free surface, computed once per frame on first use.
     """
@@ -425,12 +500,18 @@ class Frame:
     acc_viscous: np.ndarray
     drho: np.ndarray
     acc_body: np.ndarray | None = None  # the body-force part of acc (None: no body force)
+    acc_wall_pressure: np.ndarray | None = None  # fluid-wall pairs' pressure part of acc (None: no walls)
+    acc_wall_viscous: np.ndarray | None = None  # fluid-wall pairs' viscous part of acc (None: no walls)
+    drho_wall: np.ndarray | None = None  # fluid-wall pairs' part of drho (None: no walls)
+    drho_diffusion: np.ndarray | None = None  # density diffusion's part of drho (None: no diffusion)
+    rate_integrals: np.ndarray | None = None  # of the BUDGET_TERMS over the steps from t = 0 (None: not kept)
     elastic_energy: float = 0.0  # sum m e(rho) of the equation of state
     potential_energy: float | None = None  # sum m phi of the body forces (None: one has no potential)
     start_energy: dict[str, float | None] = field(default_factory=dict)  # kinetic, elastic, potential at t = 0
     reference: dict[str, float] = field(default_factory=dict)
     reference_at: Callable[[float], dict[str, float]] | None = None  # the scene's, if it has one
     scene_field: Callable[[str, np.ndarray, float], np.ndarray] | None = None  # scene.<name>(opts, ctx, x, t)
+    scene_data: dict[str, Any] = field(default_factory=dict)  # scene.<name>(opts, ctx), once per run
     _gradient: Callable[[], np.ndarray] | None = None
     _grad_cache: np.ndarray | None = None
 
@@ -449,6 +530,17 @@ class Frame:
     def power(self, acc: np.ndarray) -> float:
         """sum_i m_i u_i . acc_i: the rate at which an acceleration field changes E_k."""
         return float(np.sum(self.m[:, None] * self.v * acc))
+
+    def budget_rates(self) -> dict[str, float]:
+        """The terms of d(E_k + E_el)/dt at this frame (:func:`budget_rates`)."""
+        return dict(zip(BUDGET_TERMS, budget_rates(self.m, self.v, self.p, self.rho, self.acc_viscous, self.acc_body,
+                                                   self.acc_wall_pressure, self.acc_wall_viscous, self.drho_wall,
+                                                   self.drho_diffusion)))
+
+    def elastic_rate(self, drho: np.ndarray) -> float:
+        """sum_i m_i (p_i / rho_i^2) drho_i: the rate at which a density rate changes the
+        elastic energy sum m e(rho) (de/drho = p / rho^2)."""
+        return float(np.sum(self.m * self.p / self.rho**2 * drho))
 
 
 @dataclass(frozen=True)
@@ -477,6 +569,11 @@ class Diagnostic(Protocol):
     scenes that define ``reference_at``. One that lists ``scene_fields = ("exact_velocity", ...)``
     runs only with scenes that define each as a method ``name(opts, ctx, x, t) -> (N, dim)``
     (an exact velocity field, a mode shape) and reads it as ``frame.scene_field(name, x, t)``.
+    One that lists ``scene_data = ("name", ...)`` runs only with scenes that define
+    ``name(opts, ctx)`` (fixed data, e.g. a published table at the case's Reynolds number; a
+    ValueError from it refuses the case) and reads it as ``frame.scene_data[name]``.
+    One with ``step_integrals = True`` makes the run integrate the energy budget's rates over
+    every step (``frame.rate_integrals``), at the cost of a few sums per right-hand side.
     """
 
     name: str

@@ -53,7 +53,7 @@ from .checkpoint import checkpoint_path
 from .compose import compose
 from .config import Case, CaseError, _read_yaml, _set_path, case_from_dict
 from .outdir import dataset_lock, usable_folder
-from .output import SNAPSHOT_FIELDS, write_dataset
+from .output import PARTICLE_DIM, write_dataset
 
 SWEEP_KEYS = ("base", "set", "grid", "zip")
 STATUSES = ("pending", "running", "completed", "failed", "diverged", "interrupted", "io_error")
@@ -62,7 +62,7 @@ STYLE = {"pending": "dim", "running": "cyan", "completed": "green", "failed": "r
          "diverged": "yellow", "interrupted": "magenta", "io_error": "red"}
 COSTS = {"wall_time_s": "s", "rhs_evaluations": "1", "n_particles": "1"}
 RESERVED = {"time", "status", "run_id", *COSTS}  # names sweep.nc uses for itself
-EXIT_STATUS = {0: "completed", 3: "diverged", 4: "io_error", 130: "interrupted"}  # of `sphflow run`
+EXIT_STATUS = {0: "completed", 1: "failed", 3: "diverged", 4: "io_error", 130: "interrupted"}  # of `sphflow run`
 TERM_GRACE_S = 10.0  # a run stopped by SIGTERM finishes its dataset within this, or is killed
 _PR_SET_PDEATHSIG = 1
 _LIBC = ctypes.CDLL(None) if sys.platform.startswith("linux") else None
@@ -672,11 +672,11 @@ def _snap(t: np.ndarray) -> np.ndarray:
 
 
 def _open_run(path: Path) -> xr.Dataset:
-    """The run's scalars and profiles over time, with its attributes; particle snapshots stay
-    on disk (their size changes with the resolution)."""
+    """The run's scalars and profiles over time, with its attributes; whatever is per particle
+    (snapshots, the particle-set flags) stays on disk: its size changes with the resolution."""
     try:
         with xr.open_dataset(path) as ds:
-            recorded = ds[[name for name in ds.data_vars if name not in SNAPSHOT_FIELDS]].load()
+            recorded = ds[[name for name, var in ds.data_vars.items() if PARTICLE_DIM not in var.dims]].load()
     except (OSError, ValueError) as exc:
         raise CaseError(f"{path}: not a readable run dataset ({exc}); delete it and run the sweep again "
                         "(that run then runs again)") from None

@@ -20,8 +20,10 @@ from .config import CaseError
 from .health import Diverged, HealthMonitor
 from .neighbors import NonFinitePositions
 from .particles import Particles
-from .plugin import Frame
+from .plugin import BUDGET_TERMS, Frame, budget_rates
+from .rate_integrals import RateIntegrals
 from .rhs import Physics, RightHandSide
+from .shifting import Shifter
 
 REORDER_EVERY = 50  # steps between re-sorts of the particle arrays by cell (memory locality)
 FRAME_ROUNDING = 1e-9  # output times within this fraction of output.every of t_end are t_end
@@ -56,7 +58,7 @@ def _frames_between(interval: float | None, every: float) -> int:
 
 @dataclass
 class Outcome:
-    status: str  # completed | diverged | interrupted
+    status: str  # completed | diverged | interrupted | failed (an internal error)
     message: str
     t: float
     steps: int
@@ -72,20 +74,48 @@ class Simulation:
         P = self.particles
         self.rhs_fn = right_hand_side(model, P.n, P.n_fluid)
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
+        self.shifter = self._shifter(model) if model.shifting is not None else None
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
         exact = getattr(model.scene, "reference_at", None)
         self.reference_at = (lambda t: exact(case.scene.opts, model.scene_context, t)) if exact else None
         self.scene_field = lambda name, x, t: getattr(model.scene, name)(case.scene.opts, model.scene_context, x, t)
+        self.scene_data = _scene_data(model)
         self.period = np.array(model.period)
         pushed = _periodic_force_axes(self, model)
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
+        wanted = any(getattr(d.plugin, "step_integrals", False) for d in model.diagnostics)
+        self.integrals = RateIntegrals(len(BUDGET_TERMS)) if wanted else None
         self.start_energy = self._energies_now()  # of the built state: a resumed run has the same
+
+    def _shifter(self, model: Model) -> Shifter:
+        """The shifting pass; refused for a free surface, or with an integrator whose carried-over
+        data (a first-same-as-last slope) would be stale after the shift and that cannot reset it."""
+        P, case = self.particles, model.case
+        if self.integrator.state() and not hasattr(self.integrator, "reset"):
+            raise CaseError(f"{case.where('physics.shifting')}key 'physics.shifting': integrator "
+                            f"'{model.integrator.name}' carries data across steps and has no reset(), so its state "
+                            f"would not follow the shifted particles; use one that carries nothing across steps")
+        shifter = Shifter(self.rhs_fn, model.shifting, model.dx)
+        shifter.refuse_free_surface(P.x, P.v, P.rho, P.m, case.where("physics.shifting"))
+        return shifter
+
+    def shift(self, dt: float) -> None:
+        """Particle shifting after a step; an integrator with carried-over data recomputes it."""
+        P = self.particles
+        self.shifter(P.x, P.v, P.rho, P.m, dt)
+        if hasattr(self.integrator, "reset"):
+            self.integrator.reset()
 
     def rhs(self, t: float, x: np.ndarray, v: np.ndarray, rho: np.ndarray):
         """The integrator's right-hand side. It advances the fluid rows of the particle arrays in
         place and passes them back, so the loop reads the whole state (walls included)."""
         P = self.particles
-        return self.rhs_fn(t, P.x, P.v, P.rho, P.m)
+        out = self.rhs_fn(t, P.x, P.v, P.rho, P.m)
+        if self.integrals is not None:
+            r, fl = self.rhs_fn, P.fluid
+            self.integrals.sample(t, budget_rates(P.m[fl], P.v[fl], r.p[fl], P.rho[fl], r.acc_viscous,
+                                                  r.g[fl] if r.forces else None, **(r.split.fields() if r.split else {})))
+        return out
 
     def velocity_gradient(self) -> np.ndarray:
         P = self.particles
@@ -101,9 +131,11 @@ class Simulation:
             t=t, dim=P.dim, h=m.h, mu=m.mu, rho0=f.rho0, c0=f.c0,
             x=P.x[fl], v=P.v[fl], rho=P.rho[fl], m=P.m[fl], p=r.p[fl], acc=r.acc, acc_viscous=r.acc_viscous,
             drho=r.drho, acc_body=r.g[fl] if r.forces else None, elastic_energy=elastic, potential_energy=potential,
+            **(r.split.fields() if r.split else {}),
+            rate_integrals=None if self.integrals is None else self.integrals.total.copy(),
             start_energy=self.start_energy,
             reference=self.reference, reference_at=self.reference_at, scene_field=self.scene_field,
-            _gradient=self.velocity_gradient,
+            scene_data=self.scene_data, _gradient=self.velocity_gradient,
         )
 
     def dt_limits(self) -> dict[str, float]:
@@ -195,6 +227,8 @@ class Simulation:
             P.x, P.v, P.rho, P.m, P.pid = resume.x, resume.v, resume.rho, resume.m, resume.pid
             self.integrator.load_state(resume.integrator) if resume.integrator else None
             self.rhs_fn.evaluations = resume.rhs_evaluations
+            if self.integrals is not None:
+                self.integrals.total[:] = resume.rate_integrals
 
         def checkpoint(ev: Event) -> None:
             if on_checkpoint is not None and (ev.index % checkpoint_every == 0 or ev.final):
@@ -202,6 +236,7 @@ class Simulation:
                                          rhs_evaluations=ev.evaluations, wall_time_s=0.0,
                                          dt0=dt0, x0_box=box,
                                          x=P.x, v=P.v, rho=P.rho, m=P.m, pid=P.pid, case_yaml=case.to_yaml(),
+                                         rate_integrals=np.zeros(0) if self.integrals is None else self.integrals.total,
                                          integrator={k: a.copy() for k, a in self.integrator.state().items()}))
 
         def emit() -> None:
@@ -228,10 +263,15 @@ class Simulation:
                 dt = _step_towards(min(self.dt_limits().values()), target - t)
                 fl = P.fluid
                 self.integrator.step(t, dt, P.x[fl], P.v[fl], P.rho[fl], self.rhs)
+                if self.shifter is not None:
+                    self.shift(dt)
                 if periodic:
                     self.wrap()
+                t_next = target if math.isclose(t + dt, target, rel_tol=1e-12, abs_tol=1e-15) else t + dt
+                if self.integrals is not None:
+                    self.integrals.step(t, t_next)
                 steps += 1
-                t = target if math.isclose(t + dt, target, rel_tol=1e-12, abs_tol=1e-15) else t + dt
+                t = t_next
                 for callback in step_callbacks:
                     callback.act(Event(t, steps, dt, index, False, self.rhs_fn.evaluations))
                 if steps % REORDER_EVERY == 0:
@@ -251,6 +291,20 @@ class Simulation:
         except KeyboardInterrupt:
             return Outcome("interrupted", f"interrupted at t = {t:.6g} s, step {steps}", t, steps)
         return Outcome("completed", f"reached t = {t:.6g} s in {steps} steps", t, steps)
+
+
+def _scene_data(model: Model) -> dict:
+    """The fixed data the diagnostics ask the scene for, computed once; a ValueError of the
+    scene (e.g. no published table at this Reynolds number) refuses the case."""
+    case, out = model.case, {}
+    for d in model.diagnostics:
+        for name in getattr(d.plugin, "scene_data", ()):
+            try:
+                out[name] = getattr(model.scene, name)(case.scene.opts, model.scene_context)
+            except ValueError as exc:
+                raise CaseError(f"{case.where('output')}key 'output.diagnostics': '{d.name}' needs the scene's "
+                                f"{name}: {exc}") from None
+    return out
 
 
 def _check_walls(walls: dict, model: Model) -> None:
@@ -319,3 +373,5 @@ def warm_up(model: Model) -> None:
     rho, m = np.full(2, model.case.fluid.rho0), np.ones(2)
     rhs(0.0, x, np.zeros_like(x), rho, m)
     rhs.velocity_gradient(x, np.zeros_like(x), rho, m)
+    if model.shifting is not None:
+        Shifter(rhs, model.shifting, model.dx)(x, np.zeros_like(x), rho, m, 0.0)
