@@ -5,7 +5,10 @@
     sphflow sweep cases/sweeps/standing_wave_fine.yaml       --out sweeps/wave_fine
     sphflow sweep cases/sweeps/standing_wave_neighbours.yaml --out sweeps/wave_neighbours
     sphflow sweep cases/sweeps/standing_wave_anomaly.yaml    --out sweeps/wave_anomaly
-    python docs/validation_wave.py sweeps/wave sweeps/wave_fine sweeps/wave_neighbours sweeps/wave_anomaly
+    sphflow sweep cases/sweeps/standing_wave_diffusion.yaml  --out sweeps/wave_diffusion
+    sphflow sweep cases/sweeps/standing_wave_h16.yaml        --out sweeps/wave_h16
+    python docs/validation_wave.py sweeps/wave sweeps/wave_fine sweeps/wave_neighbours sweeps/wave_anomaly \
+        sweeps/wave_diffusion sweeps/wave_h16
 
 Every completed *.nc below the folders is read. Each run's energy decay rate is fitted after
 t = START three ways and divided by the exact linear rate (standing_wave_reference, recorded as
