@@ -32,4 +32,4 @@ time:
   integrator: rk4
 output:
   every: 0.02
-  diagnostics: [energy, energy_budget, wave_energy, mode_amplitude, dissipation, momentum, wall_force]
+  diagnostics: [energy, energy_budget, energy_rates, wave_energy, mode_amplitude, dissipation, momentum, wall_force]
