@@ -15,6 +15,7 @@ from pathlib import Path
 import typer
 
 from .console import err, fail, output_failed
+from .terms import TERMS
 
 FIELDS = ("speed", "rho", "p", "vx", "vy", "vz")
 
@@ -291,18 +292,17 @@ def plot(
 # ---------------------------------------------------------------------------------------------
 # schema
 
-_CHOICES = {  # where case files name a plugin: (JSON-pointer-ish path in the schema, kind, list item?)
-    ("properties", "scene"): "scene",
-    ("$defs", "Discretization", "properties", "kernel"): "kernel",
-    ("$defs", "Physics", "properties", "viscous"): "viscous",
-    ("$defs", "Physics", "properties", "equation_of_state"): "eos",
-    ("$defs", "Physics", "properties", "density_diffusion"): "density_diffusion",
-    ("$defs", "Physics", "properties", "shifting"): "shifting",
-    ("$defs", "Physics", "properties", "forces", "items"): "force",
-    ("$defs", "Physics", "properties", "boundaries", "items"): "boundary",
-    ("$defs", "Time", "properties", "integrator"): "integrator",
-    ("$defs", "Output", "properties", "diagnostics", "items"): "diagnostic",
-}
+def _schema_path(key: str, many: bool) -> tuple[str, ...]:
+    """Where the JSON Schema of case files holds the plugin choice at a dotted case key: the
+    top-level properties, or a section's definition (a list's items for a list of plugins)."""
+    from .config import Case
+
+    *sections, name = key.split(".")
+    path, model = ("properties",), Case
+    for section in sections:
+        model = model.model_fields[section].annotation
+        path = ("$defs", model.__name__, "properties")
+    return path + (name,) + (("items",) if many else ())
 
 
 def _plugin_choice_schema(kind: str, defs: dict) -> dict:
@@ -343,7 +343,8 @@ def case_schema() -> dict:
     schema["title"] = "sphflow case"
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     defs = schema.setdefault("$defs", {})
-    for path, kind in _CHOICES.items():
+    for term in TERMS:
+        path, kind = _schema_path(term.key, term.many), term.kind
         node = schema
         for key in path[:-1]:
             node = node[key]
@@ -360,8 +361,8 @@ def case_schema() -> dict:
         node[path[-1]] = choice
     defs.pop("PluginChoice", None)
     left = _refs_to(schema, "#/$defs/PluginChoice")
-    if left:  # a plugin slot of the case model missing from _CHOICES: the schema would point nowhere
-        raise RuntimeError(f"case schema: plugin choices at {', '.join(left)} are not in cli_outputs._CHOICES")
+    if left:  # a plugin slot of the case model missing from the term table: the schema would point nowhere
+        raise RuntimeError(f"case schema: plugin choices at {', '.join(left)} are not in sphflow.terms.TERMS")
     return schema
 
 

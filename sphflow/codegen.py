@@ -13,9 +13,10 @@ repeated for each dimension with ``@k`` replaced by 0..dim-1 (``#@each_but_last`
 (row, column) of a dim x dim matrix, ``@r`` and ``@c`` replaced); ``@sum(e)`` becomes
 ``(e_0 + e_1 + ...)`` and ``@any(e)`` becomes ``(e_0 or e_1 ...)``. The loop then keeps its vectors in scalar locals, as hand-written code.
 
-Each term of the scheme is a plugin imported by its entry-point target: kernel, equation of
-state, viscous operator, density diffusion, wall handler and shifting law; a term the case does not name is
-dropped from the source (``#@if``), so the loop holds exactly the physics of the case.
+Each term of the scheme is a plugin imported by its entry-point target, the functions of each
+named by the term table (``sphflow.terms``: kernel, viscous operator, equation of state, pressure
+gradient, continuity, density diffusion, shifting law, wall handler); a term the case does not
+name is dropped from the source (``#@if``), so the loop holds exactly the physics of the case.
 """
 from __future__ import annotations
 
@@ -31,6 +32,8 @@ from importlib.resources import files
 from pathlib import Path
 from types import ModuleType
 
+from .terms import loop_slots
+
 _REDUCE = re.compile(r"@(sum|any)\(([^()]*(?:\([^()]*\)[^()]*)*)\)")
 _JOIN = {"sum": " + ", "any": " or "}
 
@@ -40,24 +43,23 @@ class LoopSpec:
     """Everything the generated source depends on: the terms, by "module:attribute" target."""
 
     dim: int
-    kernel_target: str
-    eos_target: str
     support: float
-    viscous_target: str | None = None  # None for an inviscid run
+    targets: tuple[tuple[str, str], ...]  # (scheme slot, target) of every term the loop imports (sphflow.terms)
     uses_d2w: bool = False
-    diffusion_target: str | None = None  # density diffusion, None for none
     diffusion_gradient: bool = False  # the diffusion term needs the renormalised density gradient
-    wall_target: str | None = None  # the wall handler, None for a scene without walls
     no_slip: bool = False  # fluid-wall pairs carry the viscous force (wall velocity extrapolated)
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis; () for none
-    shifting_target: str | None = None  # the shifting law, None for none (its pass is left out)
     shifting_surface: bool = False  # the shift detects a free surface and keeps particles inside it
+
+    def has(self, slot: str) -> bool:
+        """Whether the loop holds that term (a term the case leaves out is dropped from the source)."""
+        return any(s == slot for s, _ in self.targets)
 
     @property
     def splits(self) -> bool:
         """The loop also returns the parts of acc and drho the energy budget needs (the walls'
         and density diffusion's), which only a case with walls or diffusion has."""
-        return self.wall_target is not None or self.diffusion_target is not None
+        return self.has("wall") or self.has("diffusion")
 
     @property
     def periodic_axes(self) -> list[int]:
@@ -116,35 +118,22 @@ def _source_stamp(target: str) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else target
 
 
-# (LoopSpec field, local alias in the generated module, {global name: attribute of the plugin})
-_TERMS = (
-    ("kernel_target", "_kernel", {"kernel_w": "w", "kernel_dwq": "dwq", "kernel_d2w": "d2w"}),
-    ("eos_target", "_eos", {"eos_pressure": "pressure", "eos_density": "density",
-                       "eos_internal_energy": "internal_energy"}),
-    ("viscous_target", "_viscous", {"viscous_pair": "pair"}),
-    ("diffusion_target", "_diffusion", {"diffusion_pair": "pair"}),
-    ("wall_target", "_wall", {"wall_pressure": "wall_pressure"}),
-    ("shifting_target", "_shifting", {"shifting_pair": "pair", "shifting_coefficient": "coefficient"}),
-)
-
-
 def source_for(spec: LoopSpec) -> str:
     imports, stamps = [], []
-    for field_name, alias, names in _TERMS:
-        target = getattr(spec, field_name)
-        if not target:
-            continue
+    names = {t.slot: t.loop for t in loop_slots()}
+    for slot, target in spec.targets:
         module, attr = target.split(":")
+        alias = f"_{slot}"
         imports.append(f"from {module} import {attr} as {alias}")
-        imports += [f"{glob} = {alias}.{attr_name}" for glob, attr_name in names.items()]
+        imports += [f"{glob} = {alias}.{attr_name}" for glob, attr_name in names[slot].items()]
         stamps.append(_source_stamp(target))
     imports.append("# plugin sources: " + " ".join(s[:16] for s in stamps))
     template = files("sphflow").joinpath("templates/pair_loop.py.tmpl").read_text()
-    flags = {"VISCOUS": spec.viscous_target is not None, "D2W": spec.uses_d2w,
-             "DIFFUSION": spec.diffusion_target is not None, "GRADIENT": spec.diffusion_gradient,
-             "WALLS": spec.wall_target is not None, "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
+    flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w,
+             "DIFFUSION": spec.has("diffusion"), "GRADIENT": spec.diffusion_gradient,
+             "WALLS": spec.has("wall"), "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
              "SPLIT": spec.splits,
-             "SHIFTING": spec.shifting_target is not None, "SHIFTING_SURFACE": spec.shifting_surface}
+             "SHIFTING": spec.has("shifting"), "SHIFTING_SURFACE": spec.shifting_surface}
     period = tuple(spec.period) or (0.0,) * spec.dim
     return render(template, spec.dim, flags, {"imports": "\n".join(imports), "dim": spec.dim,
                                               "support": repr(spec.support), "period": repr(period)}, period)

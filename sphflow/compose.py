@@ -19,8 +19,8 @@ import numpy as np
 
 from . import registry
 from .config import Case, CaseError, PluginChoice
-from .plugin import Domain, OperatorContext, SceneContext
-from .scheme import Chosen, Scheme
+from .plugin import Domain, OperatorContext, SceneContext, energy_partners
+from .scheme import Chosen, Scheme, default_term
 
 # At most this many time steps to t_end. With dt >= t_end / 1e9 at the start, the health check
 # of a collapsing step (dt < 1e-6 dt0, health.py) fires while dt >= 1e-15 t_end, i.e. while
@@ -108,6 +108,8 @@ class Model:
     wall_sets: tuple[str, ...] = ()
     boundaries: list[Chosen] = field(default_factory=list)  # every handler the case names
     shifting: Chosen | None = None  # particle shifting between steps, None for none
+    pressure_gradient: Chosen | None = None  # the case's, or the default (compose fills it)
+    continuity: Chosen | None = None  # the case's, or the pressure gradient's energy partner
 
     @property
     def mu(self) -> float:
@@ -144,6 +146,7 @@ class Model:
         """The right-hand side's terms, with each force's parameters."""
         return Scheme(kernel=self.kernel, eos=self.eos, viscous=self.viscous, diffusion=self.diffusion,
                       wall=self.wall, shifting=self.shifting, period=self.period,
+                      pressure_gradient=self.pressure_gradient, continuity=self.continuity,
                       wall_parameters=self.wall.plugin.parameters(self.wall.opts, self.domain) if self.wall else None,
                       forces=tuple((f.plugin, f.plugin.parameters(f.opts, self.dim)) for f in self.forces))
 
@@ -173,8 +176,9 @@ class Model:
         visc = c.physics.viscous
         periodic = [f"{'xyz'[k]}: {p:g}" for k, p in enumerate(self.period) if p > 0]
         return [
-            ("continuity", True, "always"),
-            ("pressure gradient", True, f"equation of state '{self.eos.name}', c0 = {c.fluid.c0:g}"),
+            ("continuity", True, self.continuity.name),
+            ("pressure gradient", True, f"{self.pressure_gradient.name}, equation of state '{self.eos.name}', "
+                                        f"c0 = {c.fluid.c0:g}" + self._partnership()),
             ("viscous", self.viscous is not None,
              f"{visc.name}" if self.viscous is not None else ("physics.viscous is null" if visc is None else "nu = 0")),
             ("density diffusion", self.diffusion is not None,
@@ -188,6 +192,14 @@ class Model:
             ("particle shifting", self.shifting is not None,
              self.shifting.name if self.shifting is not None else "physics.shifting is none"),
         ]
+
+    def _partnership(self) -> str:
+        """What the energy budget can say of the pressure and continuity terms' exchange."""
+        pg, cont = self.pressure_gradient, self.continuity
+        if energy_partners(pg.plugin, cont.plugin):
+            return ""
+        return (f"; not the energy partner of continuity '{cont.name}' (that is '{pg.plugin.energy_partner}'): "
+                f"the budget's rate_identity_residual holds the fluid pairs' exchange")
 
     def memory_estimate(self) -> int:
         """Bytes of particle arrays a run holds (neighbour cells excluded: O(cells), small)."""
@@ -381,6 +393,15 @@ def _check_intervals(case: Case) -> None:
             raise _refuse(case, f"output.{key}", f"{value:g} s is not a whole multiple of output.every = {every:g} s")
 
 
+def _pressure_and_continuity(case: Case) -> tuple[Chosen, Chosen]:
+    """The case's pressure gradient and continuity term; for one it leaves out, the default
+    (the continuity term's: the pressure gradient's energy partner)."""
+    named = case.physics.pressure_gradient
+    pg = _chosen("pressure_gradient", named) if named is not None else default_term("pressure_gradient")
+    named = case.physics.continuity
+    return pg, _chosen("continuity", named) if named is not None else default_term("continuity", pg)
+
+
 def compose(case: Case) -> Model:
     scene = registry.get("scene", case.scene.name)
     kernel = _chosen("kernel", case.discretization.kernel)
@@ -409,6 +430,7 @@ def compose(case: Case) -> Model:
     dd = case.physics.density_diffusion
     diffusion = _chosen("density_diffusion", dd) if dd is not None else None
     wall, period, wall_sets, boundaries = _boundaries(case, scene, dim)
+    pressure_gradient, continuity = _pressure_and_continuity(case)
     model = Model(
         case=case,
         scene=scene,
@@ -428,6 +450,8 @@ def compose(case: Case) -> Model:
         wall_sets=wall_sets,
         boundaries=boundaries,
         shifting=_chosen("shifting", case.physics.shifting) if case.physics.shifting is not None else None,
+        pressure_gradient=pressure_gradient,
+        continuity=continuity,
     )
     if diffusion is not None and model.density_diffusion <= 0:
         model.diffusion = None  # delta = 0: the term is left out, not computed as zero

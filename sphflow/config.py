@@ -23,6 +23,7 @@ from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fi
 from pydantic_core import PydanticCustomError
 
 from . import registry
+from .terms import TERMS
 
 # Every physical number of a case, core or plugin option, is 0 or has a magnitude in
 # [SMALLEST, LARGEST]. float64 spans 1e-308..1e308, and the right-hand side multiplies about ten
@@ -118,6 +119,11 @@ class Physics(Strict):
     viscous: PluginChoice | None = Field(description="viscous operator; null for an inviscid run")
     equation_of_state: PluginChoice = Field(default_factory=lambda: PluginChoice(name="linear"),
                                             description="p(rho); 'linear' is p = c0^2 (rho - rho0)")
+    pressure_gradient: PluginChoice | None = Field(
+        None, description="pressure term of the momentum equation (e.g. sum, monaghan); null for 'sum', the paper's")
+    continuity: PluginChoice | None = Field(
+        None, description="velocity-divergence term of the continuity equation (e.g. volume, mass); null for the "
+                          "pressure gradient's energy partner (volume for sum, mass for monaghan)")
     density_diffusion: Annotated[PluginChoice | None, BeforeValidator(_density_diffusion)] = Field(
         None, description="delta-SPH term in the continuity equation (e.g. molteni_colagrossi, antuono); null for none")
     shifting: Annotated[PluginChoice | None, BeforeValidator(_none_is_off)] = Field(
@@ -187,35 +193,37 @@ class Case(Strict):
         return f"{source}{_locate(node, tuple(int(p) if p.isdigit() else p for p in key.split('.')))}: "
 
     def plugin_choices(self):
-        """(dotted key, kind, choice) of every plugin the case names."""
-        yield "scene", "scene", self.scene
-        yield "discretization.kernel", "kernel", self.discretization.kernel
-        if self.physics.viscous is not None:
-            yield "physics.viscous", "viscous", self.physics.viscous
-        yield "physics.equation_of_state", "eos", self.physics.equation_of_state
-        if self.physics.density_diffusion is not None:
-            yield "physics.density_diffusion", "density_diffusion", self.physics.density_diffusion
-        if self.physics.shifting is not None:
-            yield "physics.shifting", "shifting", self.physics.shifting
-        for i, f in enumerate(self.physics.forces):
-            yield f"physics.forces.{i}", "force", f
-        for i, b in enumerate(self.physics.boundaries):
-            yield f"physics.boundaries.{i}", "boundary", b
-        yield "time.integrator", "integrator", self.time.integrator
-        for i, d in enumerate(self.output.diagnostics):
-            yield f"output.diagnostics.{i}", "diagnostic", d
+        """(dotted key, kind, choice) of every plugin the case names, in the order of the case model."""
+        for term in _CHOICES:
+            value = self._at(term.key)
+            if value is None:
+                continue
+            if term.many:
+                yield from ((f"{term.key}.{i}", term.kind, choice) for i, choice in enumerate(value))
+            else:
+                yield term.key, term.kind, value
+
+    def _at(self, key: str):
+        node = self
+        for part in key.split("."):
+            node = getattr(node, part)
+        return node
 
     def to_dict(self) -> dict:
         """Plain data with plugin choices written as in YAML (round-trips through load)."""
         data = self.model_dump(mode="json")
-        if data["physics"]["shifting"] is None:
-            del data["physics"]["shifting"]  # a case without it reads and records as before shifting existed
+        for key in _RECORDED_WHEN_NAMED:  # a case without them reads and records as before they existed
+            if data["physics"][key] is None:
+                del data["physics"][key]
         for key, _, choice in self.plugin_choices():
             _set_path(data, key.split("."), choice.as_yaml())
         return data
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.to_dict(), sort_keys=False)
+
+
+_RECORDED_WHEN_NAMED = ("pressure_gradient", "continuity", "shifting")  # slots added after case files were recorded
 
 
 # ---------------------------------------------------------------------------------------------
@@ -549,3 +557,27 @@ def case_from_dict(data: dict, source: str = "<case>", node=None) -> Case:
         raise _errors(exc, source, node) from None
     _resolve_plugins(case, source, node)
     return case
+
+
+def _plugin_keys(model: type[BaseModel], prefix: str = ""):
+    """The dotted keys of every plugin choice in the case model, in its order."""
+    for name, field in model.model_fields.items():
+        inner = _model_in(field.annotation)
+        if inner is PluginChoice:
+            yield prefix + name
+        elif inner is not None:
+            yield from _plugin_keys(inner, f"{prefix}{name}.")
+
+
+def _choices_in_model_order() -> list:
+    """The term table's rows in the order the case model holds their keys; a plugin field of the
+    model without a row, or a row without a field, fails here, when sphflow is imported."""
+    by_key = {t.key: t for t in TERMS}
+    keys = list(_plugin_keys(Case))
+    if set(keys) != set(by_key):
+        raise RuntimeError(f"sphflow.terms.TERMS and the case model disagree: fields without a row "
+                           f"{sorted(set(keys) - set(by_key))}, rows without a field {sorted(set(by_key) - set(keys))}")
+    return [by_key[k] for k in keys]
+
+
+_CHOICES = _choices_in_model_order()

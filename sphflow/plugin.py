@@ -22,6 +22,9 @@ __all__ = [
     "EquationOfState",
     "EosContext",
     "DensityDiffusion",
+    "PressureGradient",
+    "Continuity",
+    "energy_partners",
     "Shifting",
     "ShiftingContext",
     "Boundary",
@@ -115,6 +118,56 @@ class EquationOfState:
     parameters: Callable[[EosContext, Any], np.ndarray]
     options: type[Options] = Options
     reference: str = ""
+
+
+# --------------------------------------------------------------------------------------------
+# pressure gradient and continuity
+
+
+@dataclass(frozen=True)
+class PressureGradient:
+    """The pressure term of the momentum equation, summed over every pair (fluid and walls).
+
+    ``pair(p_i, rho_i, p_j, rho_j, vol_j, fr) -> s`` is a numba function (``cache=True``): j's
+    part of rho_i a_i = sum_j s r_ij (the loop divides the sum by rho_i once, with the viscous
+    term's), fr = (dW/dr)/r < 0, so grad_i W_ij = fr r_ij, vol_j = m_j / rho_j.
+
+    ``energy_partner`` names the continuity form (group ``sphflow.continuity``) with which the
+    fluid pairs exchange kinetic and elastic energy exactly: their pressure power
+    sum m u . a and elastic rate sum m (p / rho^2) drho cancel pair by pair (swap i and j in
+    either double sum). The energy budget counts on it (:func:`budget_rates`), and a case that
+    names no continuity term gets this one.
+    """
+
+    name: str
+    pair: Callable[[float, float, float, float, float, float], float]
+    energy_partner: str
+    options: type[Options] = Options
+    reference: str = ""
+
+
+@dataclass(frozen=True)
+class Continuity:
+    """The velocity-divergence term of the continuity equation, summed over every pair.
+
+    ``pair(rdotu, fr, rho_i, rho_j, vol_j) -> s`` (rdotu = r_ij . u_ij) and
+    ``rate(rho_i, sum_j s) -> drho_i/dt`` are numba functions (``cache=True``); density
+    diffusion, if any, is added after ``rate``. ``energy_partner`` names the pressure gradient
+    whose fluid-pair power this form's elastic rate cancels (see :class:`PressureGradient`).
+    """
+
+    name: str
+    pair: Callable[[float, float, float, float, float], float]
+    rate: Callable[[float, float], float]
+    energy_partner: str
+    options: type[Options] = Options
+    reference: str = ""
+
+
+def energy_partners(pressure_gradient: PressureGradient, continuity: Continuity) -> bool:
+    """Whether the two exchange E_k and E_el exactly on the fluid pairs: either declares the other
+    (a third party's pressure gradient may pair with a built-in continuity form)."""
+    return pressure_gradient.energy_partner == continuity.name or continuity.energy_partner == pressure_gradient.name
 
 
 # --------------------------------------------------------------------------------------------
@@ -463,12 +516,14 @@ def budget_rates(m, v, p, rho, acc_viscous, acc_body=None, acc_wall_pressure=Non
                  drho_wall=None, drho_diffusion=None) -> np.ndarray:
     """The terms of d(E_k + E_el)/dt in the order of BUDGET_TERMS (a part that is None is 0).
 
-    With the pressure term -(1/rho_i) sum_j (p_i + p_j) V_j grad_i W_ij and the continuity rate
-    rho_i sum_j V_j u_ij . grad_i W_ij over the same pairs, a fluid-fluid pair's pressure power
-    and elastic rate sum m (p / rho^2) drho cancel (swap i and j in either double sum), so these
-    are all of it: fluid-pair viscous power, the wall pairs' viscous and pressure power and
-    elastic rate (continuity with the wall's own velocity), density diffusion's elastic rate,
-    the body forces' power."""
+    With a pressure gradient and a continuity term that are energy partners (each plugin
+    declares its own, :func:`energy_partners`; e.g. the sum form -(1/rho_i) sum_j (p_i + p_j)
+    V_j grad_i W_ij with rho_i sum_j V_j u_ij . grad_i W_ij, or Monaghan's symmetric form with
+    sum_j m_j u_ij . grad_i W_ij) over the same pairs, a fluid-fluid pair's pressure power and
+    elastic rate sum m (p / rho^2) drho cancel, so these are all of it: fluid-pair viscous
+    power, the wall pairs' viscous and pressure power and elastic rate (continuity with the
+    wall's own velocity), density diffusion's elastic rate, the body forces' power. For forms
+    that are not partners the fluid pairs' exchange is what ``rate_identity_residual`` shows."""
     def power(acc):
         return 0.0 if acc is None else float(np.sum(m[:, None] * v * acc))
 

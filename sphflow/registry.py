@@ -21,38 +21,14 @@ from functools import lru_cache
 import re
 from importlib.metadata import Distribution, EntryPoint, distributions
 
-from .plugin import (Boundary, DensityDiffusion, Diagnostic, EquationOfState, Force, Integrator, Kernel, Scene,
-                     Shifting, ViscousOperator)
+from .terms import TERMS
 
-GROUPS = {
-    "kernel": "sphflow.kernels",
-    "viscous": "sphflow.viscous",
-    "eos": "sphflow.equations_of_state",
-    "density_diffusion": "sphflow.density_diffusion",
-    "shifting": "sphflow.shifting",
-    "boundary": "sphflow.boundaries",
-    "force": "sphflow.forces",
-    "integrator": "sphflow.integrators",
-    "scene": "sphflow.scenes",
-    "diagnostic": "sphflow.diagnostics",
-}
-
+GROUPS = {t.kind: t.group for t in TERMS}
 # What each group's registered object must be: an instance of a sphflow.plugin dataclass, an
 # object with every member of a protocol, or (integrators, which sphflow instantiates per run)
-# a class with them. A group not listed here has no contract yet, and any object passes.
-CONTRACTS: dict[str, type] = {
-    "kernel": Kernel,
-    "viscous": ViscousOperator,
-    "eos": EquationOfState,
-    "density_diffusion": DensityDiffusion,
-    "shifting": Shifting,
-    "boundary": Boundary,
-    "force": Force,
-    "integrator": Integrator,
-    "scene": Scene,
-    "diagnostic": Diagnostic,
-}
-REGISTERED_AS_CLASS = {"integrator"}
+# a class with them (sphflow/terms.py).
+CONTRACTS: dict[str, type] = {t.kind: t.contract for t in TERMS}
+REGISTERED_AS_CLASS = {t.kind for t in TERMS if t.as_class}
 
 
 class PluginWarning(UserWarning):

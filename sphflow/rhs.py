@@ -108,13 +108,17 @@ class RightHandSide:
 
 def evaluate(x, v, rho, m, phys: Physics, kernel: str = "gaussian", viscous: str | None = None,
              viscous_options=None, eos: str = "linear", diffusion: str | None = None,
-             diffusion_options=None) -> RightHandSide:
+             diffusion_options=None, pressure_gradient: str | None = None,
+             continuity: str | None = None) -> RightHandSide:
     """One right-hand side on the given particles (all fluid, no walls); read ``acc``,
-    ``acc_viscous``, ``drho``. Plugins by registered name or "module:attribute" target."""
+    ``acc_viscous``, ``drho``. Plugins by registered name or "module:attribute" target; the
+    pressure gradient and continuity term default as in a case that names none."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     scheme = Scheme(kernel=choose("kernel", kernel), eos=choose("eos", eos),
                     viscous=choose("viscous", viscous, viscous_options) if viscous else None,
-                    diffusion=choose("density_diffusion", diffusion, diffusion_options) if diffusion else None)
+                    diffusion=choose("density_diffusion", diffusion, diffusion_options) if diffusion else None,
+                    pressure_gradient=choose("pressure_gradient", pressure_gradient) if pressure_gradient else None,
+                    continuity=choose("continuity", continuity) if continuity else None)
     rhs = RightHandSide(x.shape[0], phys, scheme)
     rhs(0.0, x, np.ascontiguousarray(v, dtype=np.float64), np.ascontiguousarray(rho, dtype=np.float64),
         np.ascontiguousarray(m, dtype=np.float64))

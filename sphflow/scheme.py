@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from . import codegen, registry
+from .terms import BY_KIND, loop_slots
 
 
 @dataclass(frozen=True)
@@ -37,9 +38,17 @@ def choose(kind: str, ref: str, opts=None) -> Chosen:
     return Chosen(getattr(plugin, "name", ref), plugin, target, opts)
 
 
+def default_term(kind: str, pressure_gradient: Chosen | None = None) -> Chosen:
+    """The built-in a case that names none gets (sphflow.terms): the table's default, and for the
+    continuity term the pressure gradient's energy partner."""
+    name = pressure_gradient.plugin.energy_partner if kind == "continuity" else BY_KIND[kind].default
+    return choose(kind, name)
+
+
 @dataclass(frozen=True)
 class Scheme:
-    """The terms of a right-hand side, each a resolved plugin; None for a term left out."""
+    """The terms of a right-hand side, each a resolved plugin; None for a term left out (the
+    pressure gradient and the continuity term: None for the default, filled in here)."""
 
     kernel: Chosen
     eos: Chosen
@@ -50,21 +59,25 @@ class Scheme:
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis
     wall_parameters: Any = None  # the wall handler's parameters(opts, domain), computed by compose
     forces: tuple = field(default_factory=tuple)  # (Force, prm) pairs
+    pressure_gradient: Chosen | None = None
+    continuity: Chosen | None = None
+
+    def __post_init__(self):
+        if self.pressure_gradient is None:
+            object.__setattr__(self, "pressure_gradient", default_term("pressure_gradient"))
+        if self.continuity is None:
+            object.__setattr__(self, "continuity", default_term("continuity", self.pressure_gradient))
 
     def loop_spec(self, dim: int) -> codegen.LoopSpec:
         op, dd, wall = self.viscous, self.diffusion, self.wall
+        chosen = ((t.slot, getattr(self, t.slot)) for t in loop_slots())
         return codegen.LoopSpec(
             dim=dim,
-            kernel_target=self.kernel.target,
-            eos_target=self.eos.target,
             support=self.kernel.plugin.support,
-            viscous_target=op.target if op else None,
+            targets=tuple((slot, c.target) for slot, c in chosen if c is not None),
             uses_d2w=bool(op and op.plugin.uses_d2w),
-            diffusion_target=dd.target if dd else None,
             diffusion_gradient=bool(dd and dd.plugin.needs_gradient),
-            wall_target=wall.target if wall else None,
             no_slip=bool(wall and wall.plugin.no_slip(wall.opts)),
             period=tuple(self.period) if any(p > 0 for p in self.period) else (),
-            shifting_target=self.shifting.target if self.shifting else None,
             shifting_surface=bool(self.shifting and self.shifting.plugin.free_surface(self.shifting.opts)),
         )

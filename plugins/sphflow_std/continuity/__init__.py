@@ -1,0 +1,1 @@
+"""Built-in velocity-divergence forms of the continuity equation."""

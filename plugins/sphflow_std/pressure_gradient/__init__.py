@@ -1,0 +1,1 @@
+"""Built-in pressure-gradient forms of the momentum equation."""
