@@ -198,8 +198,10 @@ class Model:
         pg, cont = self.pressure_gradient, self.continuity
         if energy_partners(pg.plugin, cont.plugin):
             return ""
-        return (f"; not the energy partner of continuity '{cont.name}' (that is '{pg.plugin.energy_partner}'): "
-                f"the budget's rate_identity_residual holds the fluid pairs' exchange")
+        partner = pg.plugin.energy_partner
+        why = f"its partner is '{partner}'" if partner else "it has none"
+        return (f"; not the energy partner of continuity '{cont.name}' ({why}): the budget's "
+                f"rate_identity_residual holds the fluid pairs' exchange")
 
     def memory_estimate(self) -> int:
         """Bytes of particle arrays a run holds (neighbour cells excluded: O(cells), small)."""

@@ -29,7 +29,8 @@ class Term:
     the boundaries), and ``loop`` the functions the generated loop imports from it by target,
     {global name in the loop module: attribute of the plugin} (empty: not in the loop).
     A case that leaves out the continuity term gets its pressure gradient's energy partner
-    (:func:`sphflow.plugin.energy_partner`), so naming a pressure gradient alone keeps the budget closed.
+    (``PressureGradient.energy_partner``), so naming a pressure gradient alone keeps the budget
+    closed; ``default`` only for a pressure gradient that has none.
     """
 
     kind: str
@@ -54,7 +55,7 @@ TERMS = (
     Term("pressure_gradient", "sphflow.pressure_gradient", PressureGradient, "physics.pressure_gradient",
          slot="pressure_gradient", optional=True, loop={"pressure_pair": "pair"}, default="sum"),
     Term("continuity", "sphflow.continuity", Continuity, "physics.continuity", slot="continuity", optional=True,
-         loop={"continuity_pair": "pair", "continuity_rate": "rate"}),
+         loop={"continuity_pair": "pair", "continuity_rate": "rate"}, default="volume"),
     Term("density_diffusion", "sphflow.density_diffusion", DensityDiffusion, "physics.density_diffusion",
          slot="diffusion", optional=True, loop={"diffusion_pair": "pair"}),
     Term("shifting", "sphflow.shifting", Shifting, "physics.shifting", slot="shifting", optional=True,

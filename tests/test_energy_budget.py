@@ -90,6 +90,34 @@ def test_couette_walls_put_in_what_the_fluid_dissipates(tmp_path):
     assert abs(b.residual) < 1e-4 * b.scale  # measured 2.2e-5: the impulsive start under RK4
 
 
+def test_monaghans_form_closes_with_its_partner_and_not_with_the_paper_continuity(tmp_path):
+    """Monaghan's pressure gradient with its energy partner, the mass continuity form (issue 19),
+    on the stretching square (L/dx = 20, t A0 = 0.2; the fluid pairs' pressure power and elastic
+    rate cancel only for partners). Measured with the partner: residual 1.78e-7 of the largest flow (the viscous
+    dissipation, 3.15e-2 J m-1) at cfl 0.5 and 2.03e-8 at cfl 0.25, 8.8 times less for half the
+    step (observed order 3.1; RK4's 16 is not reached, the kernel's cut-off makes the rates
+    slightly rough); rate identity 2.8e-17 W at every frame. With the paper's continuity form
+    instead (not its partner) the fluid pairs' exchange is left out: identity 1.1e-4 W, residual
+    3.19e-4 at both steps, i.e. not the integrator's. So: the partnered residual must fall at
+    least at second order with the step (a factor 4; a missing term does not fall at all), the
+    identity hold to round-off, and the crossed residual stay above the partnered one by the
+    exchange (1000 times measured; asked: 100)."""
+    closing = {}
+    for cfl in (0.5, 0.25):
+        ds = run(tmp_path, "cases/stretch.yaml", f"monaghan{cfl}", "physics.pressure_gradient=monaghan",
+                 "discretization.resolution=20", "time.t_end=0.2", "output.every=0.02", f"time.cfl={cfl}")
+        assert ds.attrs["plugin_physics_pressure_gradient"].startswith("monaghan (sphflow ")
+        b = budget(ds)
+        assert b.identity <= 1e-12 * b.scale
+        closing[cfl] = abs(b.residual) / b.scale
+    assert closing[0.25] < closing[0.5] / 4
+    crossed = budget(run(tmp_path, "cases/stretch.yaml", "crossed", "physics.pressure_gradient=monaghan",
+                         "physics.continuity=volume", "discretization.resolution=20", "time.t_end=0.2",
+                         "output.every=0.02"))
+    assert crossed.identity > 1e-6 * crossed.scale
+    assert abs(crossed.residual) / crossed.scale > 100 * closing[0.5]
+
+
 def test_budget_of_a_run_without_the_rates_is_refused(tmp_path):
     res = sphflow("run", "cases/stretch.yaml", "--out", tmp_path, "--set", "discretization.resolution=10",
                   "--set", "time.t_end=0.02", "--set", "output.every=0.01")
