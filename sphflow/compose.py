@@ -21,6 +21,7 @@ from . import registry
 from .config import Case, CaseError, PluginChoice
 from .plugin import Domain, OperatorContext, SceneContext, energy_partners
 from .scheme import Chosen, Scheme, default_term
+from .terms import loop_slots
 
 # At most this many time steps to t_end. With dt >= t_end / 1e9 at the start, the health check
 # of a collapsing step (dt < 1e-6 dt0, health.py) fires while dt >= 1e-15 t_end, i.e. while
@@ -144,9 +145,7 @@ class Model:
 
     def scheme(self) -> Scheme:
         """The right-hand side's terms, with each force's parameters."""
-        return Scheme(kernel=self.kernel, eos=self.eos, viscous=self.viscous, diffusion=self.diffusion,
-                      wall=self.wall, shifting=self.shifting, period=self.period,
-                      pressure_gradient=self.pressure_gradient, continuity=self.continuity,
+        return Scheme(**{t.slot: getattr(self, t.slot) for t in loop_slots()}, period=self.period,
                       wall_parameters=self.wall.plugin.parameters(self.wall.opts, self.domain) if self.wall else None,
                       forces=tuple((f.plugin, f.plugin.parameters(f.opts, self.dim)) for f in self.forces))
 

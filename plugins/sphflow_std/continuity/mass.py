@@ -20,10 +20,5 @@ def rate(rho_i, total):
     return total
 
 
-CONTINUITY = Continuity(
-    name="mass",
-    pair=pair,
-    rate=rate,
-    energy_partner="monaghan",
-    reference="Monaghan, Annu. Rev. Astron. Astrophys. 30, 543 (1992)",
-)
+CONTINUITY = Continuity(name="mass", pair=pair, rate=rate, energy_partner="monaghan",
+                        reference="Monaghan, Annu. Rev. Astron. Astrophys. 30, 543 (1992)")

@@ -20,10 +20,5 @@ def rate(rho_i, total):
     return rho_i * total
 
 
-CONTINUITY = Continuity(
-    name="volume",
-    pair=pair,
-    rate=rate,
-    energy_partner="sum",
-    reference="Colagrossi et al., Phys. Rev. E 84, 026705 (2011), eq. II.1",
-)
+CONTINUITY = Continuity(name="volume", pair=pair, rate=rate, energy_partner="sum",
+                        reference="Colagrossi et al., Phys. Rev. E 84, 026705 (2011), eq. II.1")
