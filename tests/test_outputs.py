@@ -119,3 +119,9 @@ def test_schema_accepts_the_shipped_cases_and_rejects_mistakes():
         assert validator.is_valid(case) == ok, viscous
     viscous = schema["$defs"]["Physics"]["properties"]["viscous"]
     assert viscous["anyOf"][0]["enum"] == registry.names("viscous")
+    case["physics"]["viscous"] = "monaghan_gingold"
+    for key, value, ok in (("pressure_gradient", "monaghan", True), ("pressure_gradient", None, True),
+                           ("continuity", "mass", True), ("continuity", "volume", True),
+                           ("pressure_gradient", "monaghann", False), ("continuity", {"name": "mass", "x": 1}, False)):
+        named = {**case, "physics": {**case["physics"], key: value}}
+        assert validator.is_valid(named) == ok, (key, value)
