@@ -6,10 +6,11 @@
 # As shipped (MG, R/dx = 50, rings), against the exact series solution (reference diagnostic):
 # the viscous power starts 5.16% below the exact rate (MG's lattice anisotropy at h/dx = 4/3,
 # PHYSICS.md 4.4), the largest offset of the run (+1.3% at 20 s); E_k is +0.16% at t = 0 (the
-# rings' quadrature of E_k(0)) and +0.25% at 20 s, its largest. Reproduced: MG on the exact
-# curve, E_k within 0.25% over 20 s and P_V within 5.2% (docs/validation.md table 3).
+# rings' quadrature of E_k(0)) and +0.25% at 20 s, its largest, so the gap of E_k/E_k0 to the
+# exact decay (kinetic_energy_error, each side over its own E_k(0)) is +0.09% at 20 s. Reproduced:
+# MG on the exact curve, E_k within 0.25% over 20 s and P_V within 5.2% (docs/validation.md table 3).
 # measured: viscous_power_error -5.157e-02 at t=0 (exact series solution, docs/validation.md)
-# measured: kinetic_energy_error +2.536e-03 at t=20 (exact series solution)
+# measured: kinetic_energy_error +9.408e-04 at t=20 (exact series solution)
 # command: sphflow run cases/rotating_patch.yaml --out runs && python tests/test_case_headers.py cases/rotating_patch.yaml runs/rotating_patch.nc
 # (1220 s wall, 252 s of CPU, one numba thread, load average 4-25 on 2 cores, 2026-12-20; the run
 # was stopped twice and resumed, which ends bit for bit as an uninterrupted one)

@@ -8,7 +8,7 @@
 # -23.1%, -21.1%, -20.0% at L/dx = 40, 80, 160, 320; h/dx = 2 with delta-SPH: -4.6% at 80;
 # docs/validation.md tables 1 and 4).
 # measured: viscous_power_error +2.487e-02 at t=0 (exact -4 mu A0^2 L^2)
-# measured: kinetic_energy_error -2.310e-01 at t=1 (continuum solution, docs/continuum.md)
+# measured: kinetic_energy_error -2.312e-01 at t=1 (continuum solution, docs/continuum.md)
 # command: sphflow run cases/stretch.yaml --out runs && python tests/test_case_headers.py cases/stretch.yaml runs/stretch.nc
 # (846 s wall, 55 s of CPU, one numba thread, load average 20-25 on 2 cores, 2026-12-20)
 name: stretch

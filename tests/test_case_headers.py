@@ -58,16 +58,19 @@ def initial_viscous_power_over_exact(case, ds, t):
 
 
 def reference_kinetic_energy_error(case, ds, t):
-    """E_k at the frame nearest t over the scene's reference E_k there, - 1: what the ``reference``
-    diagnostic records, for the cases of the stability matrix, which do not record it (their
-    cells leave Re = 20, where the continuum solution of the square does not exist)."""
+    """(E_k/E_k(0)) at the frame nearest t over the scene's reference (E_k/E_k(0)) there, - 1: what
+    the ``reference`` diagnostic records (kinetic_energy_gap), for the cases of the stability
+    matrix, which do not record it (their cells leave Re = 20, where the continuum solution of the
+    square does not exist)."""
     from sphflow.compose import compose
     from sphflow.config import load_case
+    from sphflow_std.diagnostics.reference import kinetic_energy_gap
 
     model = compose(load_case(str(case)))
     frame = float(ds.time.sel(time=t, method="nearest"))
-    exact = model.scene.reference_at(model.case.scene.opts, model.scene_context, frame)["kinetic_energy"]
-    return float(ds.kinetic_energy.sel(time=frame)) / exact - 1.0
+    exact = [model.scene.reference_at(model.case.scene.opts, model.scene_context, at)["kinetic_energy"]
+             for at in (frame, 0.0)]
+    return kinetic_energy_gap(float(ds.kinetic_energy.sel(time=frame)), float(ds.kinetic_energy.sel(time=0.0)), *exact)
 
 
 DERIVED = {f.__name__: f for f in (mode_decay_rate_over_exact, initial_viscous_power_over_exact,

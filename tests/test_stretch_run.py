@@ -6,9 +6,10 @@ FEM, error 4e-7), which the `reference` diagnostic records as kinetic_energy_err
 The gap is not small: MG at h/dx = 4/3 keeps about 20% less E_k than the continuum at t A0 = 1
 even at L/dx = 320 (docs/validation.md, table 1). So the asserted quantity is the measured gap
 (sphflow's own output, documented as such), and its tolerance is a tenth of the change one
-halving of dx makes: E_k/E_k,exact - 1 at t A0 = 1, default case (delta-SPH off), measured
-2026-12-20 at 91dc825: -0.32141 (L/dx 20), -0.26551 (40), -0.23101 (80); changes +0.0559 and
-+0.0345 (ratio 1.62, order 0.70, towards about -0.175 by Richardson). A change of the scheme that
+halving of dx makes: the gap (E_k/E_k0) / (E_k/E_k0)_continuum - 1 at t A0 = 1, default case
+(delta-SPH off), measured 2026-12-20: -0.32001 (L/dx 20), -0.26537 (40), -0.23123 (80); changes
++0.0546 and +0.0341 (ratio 1.60, order 0.68). (Before the gap counted each side over its own
+E_k(0) they were E_k/E_k,exact - 1 = -0.32141, -0.26551, -0.23101, at 91dc825.) A change of the scheme that
 moves sphflow towards or away from the continuum by a tenth of a halving of dx (0.0035) fails.
 """
 import numpy as np
@@ -24,7 +25,7 @@ INDEPENDENT = {
     "morris": [0.891, 0.755, 0.592, 0.493, 0.435],
 }
 TIMES = [0.1, 0.25, 0.5, 0.75, 1.0]
-GAP = {20: -0.32141, 40: -0.26551, 80: -0.23101}  # kinetic_energy_error at t A0 = 1 (module docstring)
+GAP = {20: -0.32001, 40: -0.26537, 80: -0.23123}  # kinetic_energy_error at t A0 = 1 (module docstring)
 GAP_TOLERANCE = 0.1 * (GAP[80] - GAP[40])
 
 
@@ -76,7 +77,7 @@ def continuum_gap(tmp_path, resolution):
 @pytest.mark.validation
 def test_gap_to_the_continuum_and_its_fall_with_resolution(tmp_path):
     """L/dx = 20 and 40 (2 + 11 s on a quiet core): the measured gap at 40 and its change from 20
-    (+0.0559), each within a tenth of a halving of dx (module docstring)."""
+    (+0.0546), each within a tenth of a halving of dx (module docstring)."""
     coarse, fine = continuum_gap(tmp_path, 20), continuum_gap(tmp_path, 40)
     assert fine == pytest.approx(GAP[40], abs=GAP_TOLERANCE)
     assert fine - coarse == pytest.approx(GAP[40] - GAP[20], abs=GAP_TOLERANCE)

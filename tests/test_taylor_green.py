@@ -28,7 +28,8 @@ def initial_power_error(tmp_path, viscous, resolution):
                   "--set", "output.every=0.001")
     assert res.returncode == 0, res.stderr
     with xr.open_dataset(res.stdout.strip().splitlines()[-1]) as ds:
-        assert float(ds.kinetic_energy_error[0]) == pytest.approx(0.0, abs=1e-12)  # the lattice sum is exact
+        lattice_sum = float(ds.kinetic_energy[0] / ds.kinetic_energy_exact[0]) - 1.0
+        assert lattice_sum == pytest.approx(0.0, abs=1e-12)  # exact (kinetic_energy_error is 0 at t = 0 by definition)
         return float(ds.viscous_power_error[0])
 
 

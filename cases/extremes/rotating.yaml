@@ -4,11 +4,12 @@
 # E_k + E_e + sum m beta^2 r^2 / 2.
 # What it is checked against: in the matrix, physics only (that energy never grows,
 # docs/stability.md). As shipped the exact series solution (docs/validation.md, test A) applies:
-# at R/dx = 10 MG's initial viscous power is 0.928 of the exact rate, and E_k is 1.07% above
-# exact at t = 0.2 s, all but 0.01% of it the lattice's quadrature of E_k(0) (+1.06% at t = 0).
+# at R/dx = 10 MG's initial viscous power is 0.928 of the exact rate, and E_k/E_k0 is 0.007% above
+# the exact decay at t = 0.2 s (E_k itself 1.07% above: +1.06% is the lattice's quadrature of
+# E_k(0), which the gap does not count).
 # A CI-size run, not a validation (cases/rotating_patch.yaml is the full size).
 # measured: initial_viscous_power_over_exact +9.283e-01 at t=0 (exact series solution, dE_k/dt at t = 0)
-# measured: reference_kinetic_energy_error +1.065e-02 at t=0.2 (exact series solution)
+# measured: reference_kinetic_energy_error +6.696e-05 at t=0.2 (exact series solution)
 # command: sphflow run cases/extremes/rotating.yaml --out runs && python tests/test_case_headers.py cases/extremes/rotating.yaml runs/extreme_rotating.nc
 # (8 s wall, 1.6 s of CPU, one numba thread, load average 17 on 2 cores, 2026-12-20)
 name: extreme_rotating

@@ -6,11 +6,11 @@
 # What it is checked against: in the matrix, physics only (the mechanical energy never grows,
 # docs/stability.md), as its cells leave Re = 20. As shipped (Re = 20) the continuum solution
 # (docs/continuum.md) applies: at L/dx = 12 MG's initial viscous power is 0.890 of the exact
-# -4 mu A0^2 L^2 and E_k is 2.1% below the continuum at t A0 = 0.2 (0.65% of it the lattice's
-# quadrature of E_k(0)); reproduced: neither to the paper's 1% at this size (a CI-size run, not
-# a validation; cases/stretch.yaml is the full size).
+# -4 mu A0^2 L^2 and E_k/E_k0 is 1.48% below the continuum's at t A0 = 0.2 (E_k itself 2.1% below:
+# the lattice's quadrature of E_k(0), 0.65%, is not counted in the gap); reproduced: neither to
+# the paper's 1% at this size (a CI-size run, not a validation; cases/stretch.yaml is the full size).
 # measured: initial_viscous_power_over_exact +8.902e-01 at t=0 (exact -4 mu A0^2 L^2, PHYSICS.md 5.3)
-# measured: reference_kinetic_energy_error -2.122e-02 at t=0.2 (continuum solution, docs/continuum.md)
+# measured: reference_kinetic_energy_error -1.483e-02 at t=0.2 (continuum solution, docs/continuum.md)
 # command: sphflow run cases/extremes/square.yaml --out runs && python tests/test_case_headers.py cases/extremes/square.yaml runs/extreme_square.nc
 # (34 s wall, 3 s of CPU, one numba thread, load average 17 on 2 cores, 2026-12-20)
 name: extreme_square
