@@ -23,13 +23,22 @@ Runs that recorded the energy budget's rates (the ``energy_rates`` diagnostic wi
 its kinetic and elastic energy went and what is left unaccounted.
 
 A *formulation* is one point of the sweep's dimensions other than the resolution (the
-dimension that carries ``discretization.resolution``); without that dimension each run
-stands alone and has no convergence order.
+dimension that carries ``discretization.resolution``, with any key zipped with it); without that
+dimension each run stands alone and has no convergence order.
+
+Where the runs recorded the gap to the scene's reference over time (``kinetic_energy_error``,
+(E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1), the report adds the *time-to-accuracy front*:
+for each target of TARGETS and each formulation, the run of least particle right-hand-side
+evaluations (particles x right-hand sides: a cost no machine's load changes) whose largest |gap|
+over its recorded times is within the target, with its wall time; written to
+``time_to_accuracy.csv`` (FRONT_COLUMNS), a table and ``time_to_accuracy.png``.
 """
 from __future__ import annotations
 
+import csv
 import io
 import itertools
+import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,6 +58,9 @@ RUN_COLUMNS = ("formulation", "resolution", "status", "dEk/dt(0) error, P_V", "d
                "Ek(end) error", "Ek(end) reference", "wall (s)", "rhs evaluations", "particles")
 ORDER_COLUMNS = ("formulation", "order of dEk/dt(0), P_V", "order of Ek(end)", "Ek(end) reference")
 PLOTTED = {"error_viscous_power_0": "dEk/dt(0) from P_V", "error_kinetic_energy_end": "Ek(end)"}
+GAP = "kinetic_energy_error"  # the reference diagnostic's (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1
+TARGETS = (0.10, 0.05, 0.02, 0.01)  # of the largest |gap| over time, for the time-to-accuracy front
+FRONT_COLUMNS = ("target", "formulation", "run", "max_abs_gap", "wall_time_s", "particle_rhs")
 
 
 @dataclass
@@ -76,7 +88,13 @@ class Formulation:
     wall_time_s: np.ndarray
     rhs_evaluations: np.ndarray
     n_particles: np.ndarray
+    run_id: np.ndarray  # as in the manifest: the dataset is runs/<id>.nc
     recorded: dict[str, RecordedError] = field(default_factory=dict)
+
+    @property
+    def particle_rhs(self) -> np.ndarray:
+        """The machine-independent cost of each run: particles x right-hand-side evaluations."""
+        return self.n_particles * self.rhs_evaluations
 
     def order(self, error: np.ndarray) -> float:
         """Minus the least-squares slope of log |error| against log resolution."""
@@ -119,17 +137,16 @@ def _kinetic_energy_reference(r, ek, ok) -> tuple[float, str]:
     return value, f"Richardson of {used}, {'observed' if observed else 'assumed'} order {p:.2f}"
 
 
-def _scene_kinetic_energy_reference(sub: xr.Dataset):
-    """((E_k(end)/E_k(0), reference's E_k(end)/E_k(0)), label), or None where no run recorded one."""
-    if "kinetic_energy_exact" not in sub:
+def _scene_kinetic_energy_gap(sub: xr.Dataset):
+    """(the gap at the end each run recorded, label), or None where no run recorded one: the
+    reference diagnostic's own number, each side over its E_k(0)."""
+    if GAP not in sub:
         return None
-    exact = sub.kinetic_energy_exact
-    ends = exact.isel(time=-1).values / exact.sel(time=0.0).values
-    if not np.isfinite(ends).any():
+    end = sub[GAP].isel(time=-1).values
+    if not np.isfinite(end).any():
         return None
-    ek = sub.kinetic_energy.isel(time=-1).values / sub.kinetic_energy.sel(time=0.0).values
     sources = [str(s) for s in np.ravel(sub.reference_source.values) if s] if "reference_source" in sub else []
-    return (ek, ends), (sources[0] if sources else "the scene's reference") + ", E_k(end)/E_k(0)"
+    return end, (sources[0] if sources else "the scene's reference") + ", E_k(end)/E_k(0)"
 
 
 def _relative(sub: xr.Dataset, name: str, reference: str) -> np.ndarray:
@@ -162,27 +179,48 @@ def summarise(ds: xr.Dataset) -> list[Formulation]:
     for index in itertools.product(*(range(ds.sizes[d]) for d in others)):
         sub = ds.isel(dict(zip(others, index)))
         sub = sub.sortby(res) if along else sub.expand_dims("run")
-        label = ", ".join(f"{d} = {sub[d].item()}" for d in others) or "all runs"
-        formulations.append(_formulation(label, sub, res))
+        label = ", ".join(f"{name}={_readable(sub[name].item())}" for d in others for name in _keys_along(ds, d))
+        formulations.append(_formulation(label or "all runs", sub, res))
     return formulations
+
+
+def _keys_along(ds: xr.Dataset, dim: str) -> list[str]:
+    """The swept keys' names on one sweep dimension: its grid key, or every key of its zip group."""
+    return [name for name, c in ds.coords.items() if c.dims == (dim,) and "sweep_key" in c.attrs]
+
+
+def _readable(value) -> str:
+    """A swept value as a label reads it: a float to 6 digits (4/3 as 1.33333), a plugin choice
+    {"name": "antuono", "delta": 0.1} as antuono(delta=0.1), anything else as it is."""
+    if isinstance(value, float):
+        return f"{value:g}"
+    try:
+        choice = json.loads(value) if isinstance(value, str) else None
+    except ValueError:
+        choice = None
+    if not (isinstance(choice, dict) and "name" in choice):
+        return str(value)
+    options = ", ".join(f"{k}={v}" for k, v in choice.items() if k != "name")
+    return f"{choice['name']}({options})" if options else str(choice["name"])
 
 
 def _formulation(label: str, sub: xr.Dataset, res: str | None) -> Formulation:
     r = sub[res].values.astype(float) if res else np.full(sub.status.shape, np.nan)
     status = sub.status.values.astype(str)
-    ek = sub.kinetic_energy.isel(time=-1).values
-    scene_reference = _scene_kinetic_energy_reference(sub)
-    if scene_reference is not None:
-        (ek, reference), how = scene_reference
+    scene_gap = _scene_kinetic_energy_gap(sub)
+    if scene_gap is not None:
+        error_end, how = scene_gap
     else:
+        ek = sub.kinetic_energy.isel(time=-1).values
         reference, how = _kinetic_energy_reference(r, ek, np.isfinite(ek) & np.isfinite(r) & (status == "completed"))
+        error_end = ek / reference - 1.0
     return Formulation(
         label=label, resolution=r, status=status,
         error_viscous_power_0=_relative(sub, "viscous_power", "reference_dEk_dt_0"),
         error_dEk_dt_0=_relative(sub, "dEk_dt", "reference_dEk_dt_0"),
-        error_kinetic_energy_end=ek / reference - 1.0, kinetic_energy_reference=how,
+        error_kinetic_energy_end=error_end, kinetic_energy_reference=how,
         wall_time_s=sub.wall_time_s.values, rhs_evaluations=sub.rhs_evaluations.values,
-        n_particles=sub.n_particles.values, recorded=_recorded_errors(sub),
+        n_particles=sub.n_particles.values, run_id=sub.run_id.values.astype(str), recorded=_recorded_errors(sub),
     )
 
 
@@ -230,6 +268,69 @@ def _marked_tables(formulations: list[Formulation]) -> list[tuple[str, tuple[str
              ("formulation", *(f"order of {c}" for c in columns)), orders)]
 
 
+@dataclass(frozen=True)
+class FrontRow:
+    """One row of time_to_accuracy.csv: a formulation's cheapest run within a target ("" and NaN: none is)."""
+
+    target: float
+    formulation: str
+    run: str
+    max_abs_gap: float  # largest |gap| over the run's recorded times
+    wall_time_s: float
+    particle_rhs: float
+    resolution: float  # of the run, for the report's table
+
+
+def cheapest_within(f: Formulation, target: float) -> FrontRow:
+    """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| is at most ``target``."""
+    gaps = f.recorded[GAP].largest
+    meets = np.flatnonzero((f.status == "completed") & (gaps <= target) & np.isfinite(f.particle_rhs))
+    if not len(meets):
+        return FrontRow(target, f.label, "", math.nan, math.nan, math.nan, math.nan)
+    i = min(meets, key=lambda j: (f.particle_rhs[j], gaps[j]))
+    return FrontRow(target, f.label, str(f.run_id[i]), float(gaps[i]), float(f.wall_time_s[i]),
+                    float(f.particle_rhs[i]), float(f.resolution[i]))
+
+
+def time_to_accuracy(formulations: list[Formulation], targets=TARGETS) -> list[FrontRow]:
+    """One row per target and formulation, by target; none where the runs recorded no gap."""
+    if GAP not in _marked(formulations):
+        return []
+    return [cheapest_within(f, target) for target in targets for f in formulations]
+
+
+def front_csv(rows: list[FrontRow]) -> str:
+    """time_to_accuracy.csv: FRONT_COLUMNS, numbers to every digit (NaN as nan)."""
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(FRONT_COLUMNS)
+    for r in rows:
+        cost = str(int(r.particle_rhs)) if np.isfinite(r.particle_rhs) else "nan"
+        writer.writerow([f"{r.target:g}", r.formulation, r.run, repr(r.max_abs_gap), repr(r.wall_time_s), cost])
+    return text.getvalue()
+
+
+FRONT_TABLE = ("target", "formulation", "run", "resolution", "max abs gap", "wall (s)", "particle rhs")
+
+
+def _front_rows(rows: list[FrontRow]) -> list[list[str]]:
+    return [[f"{r.target:.0%}", r.formulation, r.run or "none within it", _fmt(r.resolution, "g"),
+             _fmt(100 * r.max_abs_gap, ".2f") + "%" * bool(r.run), _fmt(r.wall_time_s, ".2f"),
+             _fmt(r.particle_rhs, ".3e")] for r in rows]
+
+
+def reference_line(dataset: str | Path) -> str | None:
+    """The line `sphflow run` ends with for a run that recorded the gap to its scene's reference:
+    its E_k/E_k0 at the last frame beside the reference's and the gap (the recorded one); None
+    without a finite one."""
+    with xr.open_dataset(dataset) as ds:
+        if GAP not in ds or "kinetic_energy_exact" not in ds or not np.isfinite(ds[GAP][-1]):
+            return None
+        ek, exact = (float(ds[name][-1] / ds[name][0]) for name in ("kinetic_energy", "kinetic_energy_exact"))
+        return (f"E_k/E_k0 at t = {float(ds.time[-1]):g}: {ek:.4f} (reference {exact:.4f}, "
+                f"gap {100 * float(ds[GAP][-1]):+.1f}%)")
+
+
 def _load(out: Path) -> tuple[list[Formulation], str]:
     path = out / "sweep.nc"
     if not path.exists():
@@ -251,9 +352,12 @@ def _load(out: Path) -> tuple[list[Formulation], str]:
 def report_tables(out_dir: str | Path) -> list[Table]:
     """The report's run table and convergence table, for a terminal."""
     formulations, sweep = _load(Path(out_dir))
+    front = time_to_accuracy(formulations)
     tables = [(f"{sweep}: error against the reference beside cost", RUN_COLUMNS, _run_rows(formulations)),
               ("observed convergence order: minus the log-log slope of |error| vs resolution", ORDER_COLUMNS,
-               _order_rows(formulations)), *_marked_tables(formulations)]
+               _order_rows(formulations)), *_marked_tables(formulations),
+              *([("time to accuracy: the cheapest run within each target of max |gap|", FRONT_TABLE,
+                  _front_rows(front))] if front else [])]
     out = []
     for title, columns, rows in tables:
         out.append(Table(*columns, title=title))
@@ -284,6 +388,19 @@ def _marked_markdown(formulations: list[Formulation]) -> list[str]:
     ]
 
 
+def _front_markdown(front: list[FrontRow]) -> list[str]:
+    if not front:
+        return []
+    return ["## Time to accuracy",
+            "For each target and formulation, the cheapest completed run whose largest |gap| over its recorded "
+            "times is within the target, gap = (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1 (the runs' "
+            "`kinetic_energy_error`). Cheapest by particle right-hand sides (particles x right-hand-side "
+            "evaluations: the same on any machine); its wall time beside it. `time_to_accuracy.csv` holds the same "
+            "rows to every digit.",
+            _markdown_table(FRONT_TABLE, _front_rows(front)),
+            "![cost against the largest gap, each formulation's front](time_to_accuracy.png)"]
+
+
 def budgets(out: Path) -> list[tuple[str, energy.Budget]]:
     """(run label, energy budget) of each completed run of the sweep that recorded the rates."""
     found = []
@@ -310,7 +427,8 @@ def _budget_markdown(found: list[tuple[str, energy.Budget]]) -> list[str]:
             *(energy.markdown(b, label) for label, b in found)]
 
 
-def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str, energy.Budget]] = ()) -> str:
+def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str, energy.Budget]] = (),
+              front: list[FrontRow] = ()) -> str:
     return "\n\n".join([
         f"# Speed and accuracy of `{sweep}`",
         "Errors are relative. dEk/dt(0): P_V(0) / reference_dEk_dt_0 - 1 (P_V the viscous power) and "
@@ -323,6 +441,7 @@ def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str
         _markdown_table(ORDER_COLUMNS, _order_rows(formulations)),
         *_marked_markdown(formulations),
         "## Error against wall time", "![error against wall time, with the Pareto front](pareto.png)",
+        *_front_markdown(list(front)),
         *_budget_markdown(list(found)),
     ]) + "\n"
 
@@ -349,16 +468,26 @@ def _panels(formulations: list[Formulation]) -> list[tuple[str, str, list[np.nda
     return panels or own
 
 
-def _plot(formulations: list[Formulation], path: Path) -> None:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg  # Agg without pyplot state
+def _figure(columns: int = 1, rows: int = 1, size=(5.5, 4.5)):
+    """A matplotlib Figure on the Agg canvas (no pyplot state) and its axes, flat."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    fig = Figure(figsize=(size[0] * columns, size[1] * rows), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(rows, columns, sharex=True, squeeze=False).ravel()
+
+
+def _save(fig, path: Path) -> None:
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=120)
+    write_atomic(path, png.getvalue())
+
+
+def _plot(formulations: list[Formulation], path: Path) -> None:
     panels = _panels(formulations)
     columns = len(panels) if len(panels) <= 3 else math.ceil(len(panels) / 2)
-    rows = math.ceil(len(panels) / columns)
-    fig = Figure(figsize=(5.5 * columns, 4.5 * rows), layout="constrained")
-    FigureCanvasAgg(fig)
-    axes = fig.subplots(rows, columns, sharex=True, squeeze=False).ravel()
+    fig, axes = _figure(columns, math.ceil(len(panels) / columns))
     for ax in axes[len(panels):]:
         fig.delaxes(ax)
     for ax, (title, ylabel, errors_of) in zip(axes, panels):
@@ -367,8 +496,7 @@ def _plot(formulations: list[Formulation], path: Path) -> None:
             error = np.abs(error)
             ok = np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
             ax.loglog(f.wall_time_s[ok], error[ok], "o", label=f.label)
-            for x, y, r in zip(f.wall_time_s[ok], error[ok], f.resolution[ok]):
-                ax.annotate(_fmt(r, "g"), (x, y), textcoords="offset points", xytext=(4, 4), fontsize="x-small")
+            _annotate_resolutions(ax, f.wall_time_s[ok], error[ok], f.resolution[ok])
             costs.extend(f.wall_time_s[ok])
             errors.extend(error[ok])
         front = pareto_front(np.array(costs), np.array(errors))
@@ -376,16 +504,49 @@ def _plot(formulations: list[Formulation], path: Path) -> None:
             ax.step(np.array(costs)[front], np.array(errors)[front], "k--", where="post", lw=1, label="Pareto front")
         ax.set(xlabel="wall time (s)", ylabel=ylabel, title=title)
         ax.legend(fontsize="small")
-    png = io.BytesIO()
-    fig.savefig(png, format="png", dpi=120)
-    write_atomic(path, png.getvalue())
+    _save(fig, path)
+
+
+def _annotate_resolutions(ax, x, y, resolution) -> None:
+    for xi, yi, r in zip(x, y, resolution):
+        ax.annotate(_fmt(r, "g"), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize="x-small")
+
+
+def _plot_front(formulations: list[Formulation], path: Path) -> None:
+    """Particle right-hand sides against the largest |gap|, log-log: each formulation's completed
+    runs (labelled by resolution) and its front, the least cost that reaches a given gap, as a
+    step line; the targets as dotted lines."""
+    fig, (ax,) = _figure(size=(7.0, 5.0))
+    for f in formulations:
+        gap, cost = f.recorded[GAP].largest, f.particle_rhs
+        ok = (f.status == "completed") & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
+        (points,) = ax.loglog(gap[ok], cost[ok], "o", label=f.label)
+        _annotate_resolutions(ax, gap[ok], cost[ok], f.resolution[ok])
+        front = pareto_front(cost[ok], gap[ok])[::-1]  # by increasing gap
+        if len(front):
+            ax.step(gap[ok][front], cost[ok][front], "--", where="post", lw=1, color=points.get_color())
+    for target in TARGETS:
+        ax.axvline(target, color="0.6", ls=":", lw=1)
+        ax.annotate(f"{target:.0%}", (target, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                    textcoords="offset points", fontsize="x-small", color="0.4")
+    ax.set(xlabel="largest |gap| over time, gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1",
+           ylabel="particle right-hand sides (particles x rhs evaluations)",
+           title="time to accuracy: cost of each run, each formulation's front")
+    ax.legend(fontsize="small")
+    _save(fig, path)
 
 
 def make_report(out_dir: str | Path) -> list[Path]:
-    """Write DIR/report.md and DIR/pareto.png for a finished sweep; returns their paths."""
+    """Write DIR/report.md and DIR/pareto.png for a finished sweep, and, where the runs recorded
+    the gap to the scene's reference, DIR/time_to_accuracy.csv and .png; returns their paths."""
     out = Path(out_dir)
     formulations, sweep = _load(out)
+    front = time_to_accuracy(formulations)
     paths = [out / "report.md", out / "pareto.png"]
-    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out)))
+    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out), front))
     _plot(formulations, paths[1])
+    if front:
+        paths += [out / "time_to_accuracy.csv", out / "time_to_accuracy.png"]
+        write_atomic(paths[2], front_csv(front))
+        _plot_front(formulations, paths[3])
     return paths
