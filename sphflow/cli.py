@@ -83,8 +83,20 @@ def run(
     style = "green" if result.status == "completed" else "red"
     err.print(f"[{style}]{result.status}[/]: {result.message}; {result.n_particles} particles, "
               f"{result.wall_time_s:.1f} s wall, {result.rhs_evaluations} right-hand sides", soft_wrap=True)
-    print(result.path)
+    print(result.path, flush=True)
+    if result.status == "completed":
+        _reference_line(result.path)
     raise typer.Exit(EXIT[result.status])
+
+
+def _reference_line(dataset: Path) -> None:
+    """Last on stderr, where it is read first: a completed run's E_k/E_k0 beside its scene's
+    reference and the gap (stdout keeps only the dataset's path, for scripts)."""
+    from .report import reference_line
+
+    line = reference_line(dataset)
+    if line is not None:
+        err.print(f"[bold]{escape(line)}[/]", highlight=False, soft_wrap=True)
 
 
 def _note(text: str) -> None:

@@ -24,7 +24,7 @@ def test_sigint_finishes_the_dataset_as_interrupted(tmp_path, monkeypatch):
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
-    assert "Traceback" not in err and "interrupted" in err
+    assert "Traceback" not in err and "interrupted" in err and "E_k/E_k0" not in err
     with xr.open_dataset(tmp_path / "stretch.nc") as ds:
         assert ds.attrs["status"] == "interrupted"
         assert ds.sizes["time"] >= 3 and np.isfinite(ds.kinetic_energy).all()
@@ -38,11 +38,30 @@ def test_unstable_run_stops_as_diverged_and_keeps_its_frames(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 3, res.stderr
     assert "Traceback" not in res.stderr and "Likely cause" in res.stderr
+    assert "E_k/E_k0" not in res.stderr  # no gap to the reference of a run that did not finish
     with xr.open_dataset(tmp_path / "stretch.nc") as ds:
         assert ds.attrs["status"] == "diverged" and "step" in ds.attrs["message"]
         assert ds.sizes["time"] >= 1
         for name in ds.data_vars:
             assert np.isfinite(ds[name]).all(), name
+
+
+def test_a_completed_run_ends_with_its_gap_to_the_reference(tmp_path):
+    """The last line on stderr is E_k/E_k0 at the last frame beside the reference's and the gap,
+    the dataset's own kinetic_energy_error; stdout holds only the dataset's path, for scripts. A
+    run that does not record the reference diagnostic has no such line."""
+    res = subprocess.run(_run_args(tmp_path / "with"), capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    (path,) = res.stdout.splitlines()
+    last = res.stderr.strip().splitlines()[-1]
+    with xr.open_dataset(path) as ds:
+        ek, exact = (float(ds[name][-1] / ds[name][0]) for name in ("kinetic_energy", "kinetic_energy_exact"))
+        gap = float(ds.kinetic_energy_error[-1])
+    assert last == f"E_k/E_k0 at t = 0.3: {ek:.4f} (reference {exact:.4f}, gap {100 * gap:+.1f}%)"
+    assert abs(gap) > 1e-3  # a gap that shows in the printed digits
+    res = subprocess.run(_run_args(tmp_path / "without", "--set", "output.diagnostics=[energy]"),
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and "E_k/E_k0" not in res.stderr, res.stderr
 
 
 def _run_args(out, *extra):
