@@ -1,0 +1,123 @@
+"""The 2D dam break: a water column collapsing along a dry floor (Martin & Moyce 1952, n^2 = 2;
+Koshizuka & Oka 1996).
+
+A column of width L and height 2L (``column_height``) at rest against the left wall of a tank
+``tank_length`` = 4L long, with dummy wall particles (Adami et al. 2012) on the floor and both
+ends, the top open. The side walls rise to ``tank_height`` (default 4L, twice the column) so
+that the run-up on the far wall after the front arrives (T ~ 3.3) stays inside. The fluid sits on
+a lattice of spacing dx = L / resolution, started at rest with the incompressible hydrostatic
+p = rho0 g (H - y) mapped to density by the linear equation of state (as the hydrostatic tank
+builds it), m = rho dx^2. Wall particles take the hydrostatic density of their depth below the
+column's top where they lie beside or under the column (x < L), rho0 elsewhere; their pressure is
+re-extrapolated from the fluid at every right-hand side, so this only fixes their masses.
+
+The experiments' dimensionless front Z = x_front / L against T = t sqrt(2 g / L) is in
+``data/dam_break_front.csv`` (with its source), read by :func:`front_reference`;
+``dam_geometry`` hands the ``surge_front``, ``column_height`` and ``particles_outside``
+diagnostics the tank they measure in.
+"""
+import csv
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+from pydantic import Field
+
+from sphflow.plugin import InitialState, Options, SetState
+
+from .lattice import block, walls_around, whole
+
+FRONT_DATA = "dam_break_front.csv"
+
+
+class DamBreakOptions(Options):
+    L: float = Field(0.146, gt=0, description="initial width of the column [m] (Martin & Moyce's a)")
+    column_height: float | None = Field(None, gt=0, description="initial height of the column [m]; default 2L (n^2 = 2)")
+    tank_length: float | None = Field(None, gt=0, description="floor length between the end walls [m]; default 4L")
+    tank_height: float | None = Field(None, gt=0, description="height of the end walls [m]; default twice the column")
+    g: float = Field(9.81, gt=0, description="gravity [m s-2], along -y")
+    wall_layers: int | None = Field(None, ge=1, description="wall particle layers; default: as many as the kernel needs")
+
+
+def _sizes(opts):
+    """(L, column height, tank length, tank height) with the defaults filled in."""
+    height = opts.column_height or 2.0 * opts.L
+    return opts.L, height, opts.tank_length or 4.0 * opts.L, opts.tank_height or 2.0 * height
+
+
+@lru_cache(maxsize=1)
+def front_reference() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The experimental fronts of data/dam_break_front.csv: {series: (T, Z)}, T ascending."""
+    text = resources.files("sphflow_std.scenes").joinpath("data", FRONT_DATA).read_text()
+    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    series: dict[str, list[tuple[float, float]]] = {}
+    for row in rows:
+        series.setdefault(row["series"], []).append((float(row["T"]), float(row["Z"])))
+    return {name: tuple(np.array(col) for col in zip(*sorted(points))) for name, points in series.items()}
+
+
+class DamBreak:
+    name = "dam_break"
+    options = DamBreakOptions
+
+    def dim(self, opts):
+        return 2
+
+    def spacing(self, opts, resolution):
+        """resolution = particles across the column's width L."""
+        L, height, length, top = _sizes(opts)
+        dx = L / resolution
+        for size, what in ((height, "the column height"), (length, "the tank length"), (top, "the tank height")):
+            whole(size, dx, what)
+        if length < L or top < height:
+            raise ValueError(f"the tank ({length:g} m by {top:g} m) must hold the column ({L:g} m by {height:g} m)")
+        return dx
+
+    def extent(self, opts):
+        L, height, length, top = _sizes(opts)
+        return (length, top)
+
+    def n_particles(self, opts, resolution):
+        L, height, length, top = _sizes(opts)
+        dx = self.spacing(opts, resolution)
+        nx, ny, nl, nt = resolution, round(height / dx), round(length / dx), round(top / dx)
+        layers = opts.wall_layers or 4
+        return nx * ny + (nl + 2 * layers) * layers + 2 * layers * nt
+
+    def wall_sets(self, opts):
+        return ("wall",)
+
+    def wall_layers(self, opts):
+        return opts.wall_layers
+
+    def required_forces(self, opts):
+        return {"gravity": {"g": [0.0, -opts.g]}}
+
+    def build(self, opts, ctx):
+        L, height, length, top = _sizes(opts)
+        dx = self.spacing(opts, ctx.resolution)
+        x = block((0.0, 0.0), (ctx.resolution, round(height / dx)), dx)
+        rho = ctx.rho0 + ctx.rho0 * opts.g * (height - x[:, 1]) / ctx.c0**2
+        layers = opts.wall_layers or ctx.wall_layers
+        wx, normal = walls_around((0.0, 0.0), (length, top), dx, layers, ("left", "right", "bottom"))
+        depth = np.where(wx[:, 0] < L, np.maximum(height - wx[:, 1], 0.0), 0.0)
+        wall_rho = ctx.rho0 + ctx.rho0 * opts.g * depth / ctx.c0**2  # volumes dx^2 at the hydrostatic start
+        wall = SetState("wall", wx, np.zeros_like(wx), wall_rho, wall_rho * dx**2, normal=normal)
+        return InitialState(x=x, v=np.zeros_like(x), rho=rho, m=rho * dx * dx, dx=dx, walls={"wall": wall})
+
+    def dam_geometry(self, opts, ctx):
+        """What the dam-break diagnostics measure in: L, g, dx and the tank's inner faces (the
+        wall surfaces x = 0, x = tank_length, y = 0; the end walls reach tank_height)."""
+        L, height, length, top = _sizes(opts)
+        return {"L": L, "g": opts.g, "dx": self.spacing(opts, ctx.resolution), "column_height": height,
+                "tank_length": length, "tank_height": top}
+
+    def front_reference(self, opts, ctx):
+        return front_reference()
+
+    def reference(self, opts, ctx):
+        L, height, length, top = _sizes(opts)
+        return {"time_scale": float(np.sqrt(L / (2.0 * opts.g))), "speed_scale": float(np.sqrt(2.0 * opts.g * height))}
+
+
+SCENE = DamBreak()

@@ -1,0 +1,130 @@
+"""The dam-break scene and its diagnostics on synthetic particle sets (unit tier).
+
+The run against the experiments is tests/test_dam_break_run.py.
+"""
+import numpy as np
+import pytest
+
+from sphflow.plugin import Frame, SceneContext
+from sphflow_std.diagnostics.dam_break import (COLUMN_HEIGHT, PARTICLES_OUTSIDE, SURGE_FRONT, connected_reach,
+                                               mean_reference)
+from sphflow_std.scenes.dam_break import SCENE, front_reference
+from sphflow_std.scenes.lattice import block
+
+L, G = 0.146, 9.81
+
+
+def geometry(resolution):
+    opts = SCENE.options()
+    return opts, SCENE.dam_geometry(opts, SceneContext(resolution=resolution, rho0=1000.0, nu=1e-6, c0=24.0))
+
+
+def frame(x, resolution=10, t=0.0):
+    opts, geo = geometry(resolution)
+    ones, zeros = np.ones(len(x)), np.zeros_like(x)
+    return Frame(t=t, dim=2, h=1.0, mu=1e-3, rho0=1000.0, c0=24.0, x=x, v=zeros, rho=ones, m=ones, p=0 * ones,
+                 acc=zeros, acc_viscous=zeros, drho=0 * ones,
+                 scene_data={"dam_geometry": geo, "front_reference": front_reference()})
+
+
+def initial_column(resolution=10):
+    opts = SCENE.options()
+    return SCENE.build(opts, SceneContext(resolution=resolution, rho0=1000.0, nu=1e-6, c0=24.0, wall_layers=4))
+
+
+def test_the_initial_column_measures_L_wide_and_2L_high():
+    state = initial_column()
+    f = frame(state.x)
+    assert SURGE_FRONT.compute(f, SURGE_FRONT.options())["surge_front"] == pytest.approx(1.0, rel=1e-12)
+    assert COLUMN_HEIGHT.compute(f, COLUMN_HEIGHT.options())["column_height"] == pytest.approx(2.0, rel=1e-12)
+    assert PARTICLES_OUTSIDE.compute(f, PARTICLES_OUTSIDE.options())["particles_outside"] == 0
+
+
+def test_the_scene_builds_a_hydrostatic_column_against_walls_on_three_sides():
+    state = initial_column()
+    dx = L / 10
+    assert state.x.shape == (10 * 20, 2) and state.dx == pytest.approx(dx)
+    # p = rho0 g (2L - y) through the linear law: the bottom row is the densest, the top the lightest
+    top, bottom = state.x[:, 1].argmax(), state.x[:, 1].argmin()
+    assert state.rho[bottom] - 1000.0 == pytest.approx(1000.0 * G * (2 * L - dx / 2) / 24.0**2)
+    assert state.rho[top] - 1000.0 == pytest.approx(1000.0 * G * dx / 2 / 24.0**2)
+    wall = state.walls["wall"].x
+    assert wall[:, 1].min() == pytest.approx(-3.5 * dx) and wall[:, 1].max() == pytest.approx(4 * L - dx / 2)
+    assert wall[:, 0].min() == pytest.approx(-3.5 * dx) and wall[:, 0].max() == pytest.approx(4 * L + 3.5 * dx)
+    assert not np.any((wall[:, 0] > 0) & (wall[:, 0] < 4 * L) & (wall[:, 1] > 0)), "no wall inside the tank"
+    assert len(state.x) + len(wall) == SCENE.n_particles(SCENE.options(), 10)
+
+
+def test_a_lone_droplet_ahead_on_the_floor_does_not_count():
+    dx = L / 10
+    layer = block((0.0, 0.0), (25, 1), dx)  # a floor layer 2.5 L long
+    droplet = np.array([[3.4 * L, 0.5 * dx]])  # on the floor, 0.9 L ahead
+    z = SURGE_FRONT.compute(frame(np.vstack([layer, droplet])), SURGE_FRONT.options())["surge_front"]
+    assert z == pytest.approx(2.5, rel=1e-12)
+    # the same particle 1.5 dx beyond the layer's last one is connected and counts
+    near = np.array([[layer[-1, 0] + 1.5 * dx, 0.5 * dx]])
+    z = SURGE_FRONT.compute(frame(np.vstack([layer, near])), SURGE_FRONT.options())["surge_front"]
+    assert z == pytest.approx(2.5 + 0.15, rel=1e-12)
+
+
+def test_a_droplet_flying_above_the_floor_band_does_not_count():
+    dx = L / 10
+    layer = block((0.0, 0.0), (20, 2), dx)
+    flying = np.array([[2.05 * L, 2.5 * dx]])  # connected along x, but above the 2 dx band
+    z = SURGE_FRONT.compute(frame(np.vstack([layer, flying])), SURGE_FRONT.options())["surge_front"]
+    assert z == pytest.approx(2.0, rel=1e-12)
+
+
+def test_a_blob_thrown_above_the_column_does_not_count_for_the_height():
+    dx = L / 10
+    column = block((0.0, 0.0), (3, 12), dx)  # 1.2 L high by the wall
+    blob = block((0.0, 1.6 * L), (2, 2), dx)  # 0.4 L above it, against the wall
+    h = COLUMN_HEIGHT.compute(frame(np.vstack([column, blob])), COLUMN_HEIGHT.options())["column_height"]
+    assert h == pytest.approx(1.2, rel=1e-12)
+    # with a gap option wider than the hole, the blob joins
+    wide = COLUMN_HEIGHT.options(gap=6.0)
+    assert COLUMN_HEIGHT.compute(frame(np.vstack([column, blob])), wide)["column_height"] == pytest.approx(1.8, rel=1e-12)
+
+
+def test_connected_reach_of_an_empty_band_is_nan():
+    assert np.isnan(connected_reach(np.array([1.0]), np.array([5.0]), 1.0, 1.0))
+
+
+def test_particles_beyond_a_wall_surface_are_counted():
+    dx = L / 10
+    x = np.array([[-0.1 * dx, 0.5 * dx], [4 * L + 0.1 * dx, 0.5 * dx], [L, -0.1 * dx], [L, 10 * L], [L, 0.5 * dx]])
+    assert PARTICLES_OUTSIDE.compute(frame(x), PARTICLES_OUTSIDE.options())["particles_outside"] == 3
+
+
+def test_the_front_data_are_the_three_series_of_the_source_file():
+    """First and last rows as printed in PySPH's db_exp_data.py (the CSV's stated source)."""
+    data = front_reference()
+    assert set(data) == {"martin_moyce_1.125in", "martin_moyce_2.25in", "koshizuka_oka"}
+    assert [len(data[k][0]) for k in sorted(data)] == [9, 10, 15]
+    assert (data["koshizuka_oka"][0][-1], data["koshizuka_oka"][1][-1]) == (3.096, 3.624)
+    assert (data["martin_moyce_2.25in"][0][0], data["martin_moyce_2.25in"][1][0]) == (0.832, 1.217)
+
+
+def test_the_reference_is_the_mean_of_the_series_covering_T():
+    data = front_reference()
+    at_2 = [np.interp(2.0, t, z) for t, z in data.values()]
+    assert mean_reference(data, 2.0) == pytest.approx(np.mean(at_2))
+    assert mean_reference(data, 5.0) == pytest.approx(np.mean([np.interp(5.0, *data[k]) for k in
+                                                               ("martin_moyce_1.125in", "martin_moyce_2.25in")]))
+    assert np.isnan(mean_reference(data, 10.0))
+
+
+def test_the_front_error_is_against_the_experiments_mean_and_stops_at_the_far_wall():
+    dx = L / 10
+    time_scale = np.sqrt(L / (2 * G))
+    layer = block((0.0, 0.0), (25, 1), dx)  # Z = 2.5
+    out = SURGE_FRONT.compute(frame(layer, t=2.0 * time_scale), SURGE_FRONT.options())
+    assert out["surge_time"] == pytest.approx(2.0)
+    assert out["surge_front_error"] == pytest.approx(2.5 / mean_reference(front_reference(), 2.0) - 1.0)
+    late = SURGE_FRONT.compute(frame(layer, t=4.0 * time_scale), SURGE_FRONT.options())
+    assert late["surge_front_reference"] > 4.0 and np.isnan(late["surge_front_error"])
+
+
+def test_a_tank_shorter_than_the_column_is_refused():
+    with pytest.raises(ValueError, match="must hold the column"):
+        SCENE.spacing(SCENE.options(tank_length=0.073), 10)
