@@ -93,7 +93,9 @@ def test_connected_reach_of_an_empty_band_is_nan():
 def test_particles_beyond_a_wall_surface_are_counted():
     dx = L / 10
     x = np.array([[-0.1 * dx, 0.5 * dx], [4 * L + 0.1 * dx, 0.5 * dx], [L, -0.1 * dx], [L, 10 * L], [L, 0.5 * dx]])
-    assert PARTICLES_OUTSIDE.compute(frame(x), PARTICLES_OUTSIDE.options())["particles_outside"] == 3
+    out = PARTICLES_OUTSIDE.compute(frame(x), PARTICLES_OUTSIDE.options())
+    assert out["particles_outside"] == 3 and out["wall_penetration"] == pytest.approx(0.1)
+    assert PARTICLES_OUTSIDE.compute(frame(x[-2:]), PARTICLES_OUTSIDE.options())["wall_penetration"] == 0.0
 
 
 def test_the_front_data_are_the_three_series_of_the_source_file():
@@ -114,7 +116,7 @@ def test_the_reference_is_the_mean_of_the_series_covering_T():
     assert np.isnan(mean_reference(data, 10.0))
 
 
-def test_the_front_error_is_against_the_experiments_mean_and_stops_at_the_far_wall():
+def test_the_front_error_is_against_the_experiments_mean_from_T_1_to_the_far_wall():
     dx = L / 10
     time_scale = np.sqrt(L / (2 * G))
     layer = block((0.0, 0.0), (25, 1), dx)  # Z = 2.5
@@ -123,6 +125,8 @@ def test_the_front_error_is_against_the_experiments_mean_and_stops_at_the_far_wa
     assert out["surge_front_error"] == pytest.approx(2.5 / mean_reference(front_reference(), 2.0) - 1.0)
     late = SURGE_FRONT.compute(frame(layer, t=4.0 * time_scale), SURGE_FRONT.options())
     assert late["surge_front_reference"] > 4.0 and np.isnan(late["surge_front_error"])
+    early = SURGE_FRONT.compute(frame(layer, t=0.9 * time_scale), SURGE_FRONT.options())
+    assert np.isfinite(early["surge_front_reference"]) and np.isnan(early["surge_front_error"])
 
 
 def test_a_tank_shorter_than_the_column_is_refused():

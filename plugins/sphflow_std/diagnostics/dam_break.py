@@ -16,6 +16,10 @@ from pydantic import Field
 
 from sphflow.plugin import Options, Variable
 
+# compared from T = 1 (to 1e-6, as a case writes its frame times): earlier, the way the experiments
+# released the column (a gate, a diaphragm) still shows
+COMPARED_FROM = 1.0
+
 
 class ReachOptions(Options):
     band: float = Field(2.0, gt=0, description="particles within this many dx of the wall surface are on it")
@@ -55,7 +59,7 @@ class SurgeFront:
             "surge_time": Variable("1", "T = t sqrt(2 g / L)"),
             "surge_front": Variable("1", "Z = x_front / L: the furthest floor particle connected to the column"),
             "surge_front_reference": Variable("1", "the experiments' mean Z at T (Martin & Moyce 1952, Koshizuka & Oka 1996)"),
-            "surge_front_error": Variable("1", "Z / (experiments' mean Z) - 1, while that mean is short of the far wall",
+            "surge_front_error": Variable("1", "Z / (experiments' mean Z) - 1 from T = 1 while that mean is short of the far wall",
                                           error_of="the measured fronts of Martin & Moyce (1952) and Koshizuka & Oka (1996)"),
         }
 
@@ -67,7 +71,8 @@ class SurgeFront:
         T = frame.t / time_scale(geo)
         ref = mean_reference(frame.scene_data["front_reference"], T)
         # once the experiments' front passes the far wall's position the tank stops ours: no comparison
-        error = Z / ref - 1.0 if ref < geo["tank_length"] / L else float("nan")
+        compared = T >= COMPARED_FROM - 1e-6 and ref < geo["tank_length"] / L
+        error = Z / ref - 1.0 if compared else float("nan")
         return {"surge_time": T, "surge_front": Z, "surge_front_reference": ref, "surge_front_error": error}
 
 
@@ -87,18 +92,24 @@ class ColumnHeight:
 
 
 class ParticlesOutside:
+    """Fluid particles past a wall surface (x = 0, x = tank_length, y = 0) or out over an end
+    wall, and how deep the deepest is past its wall surface, in dx: the first wall layer's
+    centres lie 0.5 dx behind the surface, so a depth of 0.5 means a particle got among them."""
+
     name = "particles_outside"
     options = Options
     scene_data = ("dam_geometry",)
 
     def variables(self, dim, opts):
-        return {"particles_outside": Variable("1", "fluid particles beyond a wall surface or over an end wall's top")}
+        return {"particles_outside": Variable("1", "fluid particles beyond a wall surface or over an end wall's top"),
+                "wall_penetration": Variable("1", "deepest fluid particle past a wall surface, in dx (0: none)")}
 
     def compute(self, frame, opts):
         geo = frame.scene_data["dam_geometry"]
         x, y = frame.x[:, 0], frame.x[:, 1]
-        inside = (x > 0.0) & (x < geo["tank_length"]) & (y > 0.0)
-        return {"particles_outside": int(np.count_nonzero(~inside))}
+        past = np.column_stack([-x, x - geo["tank_length"], -y])  # > 0: beyond that surface
+        return {"particles_outside": int(np.count_nonzero(past.max(axis=1) > 0.0)),
+                "wall_penetration": float(max(past.max(), 0.0) / geo["dx"])}
 
 
 SURGE_FRONT = SurgeFront()
