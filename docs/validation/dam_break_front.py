@@ -1,0 +1,59 @@
+"""Print the dam break's surge front against each experiment, from one or more run datasets.
+
+    python docs/validation/dam_break_front.py runs/dam_break.nc [more.nc ...]
+
+For each dataset (its L/dx from its resolved case): Z at T = 1, 2, 3, each experiment's Z there
+(linear interpolation within its own points, data/dam_break_front.csv), the error against the
+experiments' mean (the ``surge_front_error`` the run recorded) and the largest |error| over the
+compared frames (T >= 1 until the mean reaches the far wall). Then the experiments' own spread.
+"""
+import sys
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from sphflow_std.scenes.dam_break import front_reference
+
+TIMES = (1.0, 2.0, 3.0)
+
+
+def at(ds, T):
+    """The frame nearest T: (T there, Z, recorded error)."""
+    k = int(np.argmin(np.abs(ds.surge_time.values - T)))
+    return float(ds.surge_time[k]), float(ds.surge_front[k]), float(ds.surge_front_error[k])
+
+
+def experiments(T):
+    return {name: float(np.interp(T, t, z)) for name, (t, z) in front_reference().items() if t[0] <= T <= t[-1]}
+
+
+def main(paths):
+    names = sorted(front_reference())
+    print("| run | T | Z sphflow | " + " | ".join(f"Z {n}" for n in names) + " | error vs mean |")
+    print("|---|---|---|" + "---|" * len(names) + "---|")
+    for path in paths:
+        ds = xr.open_dataset(path)
+        resolution = yaml.safe_load(ds.attrs["case"])["discretization"]["resolution"]
+        for T in TIMES:
+            t, z, err = at(ds, T)
+            ref = experiments(t)
+            cells = " | ".join(f"{ref[n]:.3f}" if n in ref else "-" for n in names)
+            print(f"| L/dx {resolution} | {t:.3f} | {z:.3f} | {cells} | {err:+.4f} |")
+        errors = ds.surge_front_error.values
+        k = int(np.nanargmax(np.abs(errors)))
+        print(f"| L/dx {resolution} | max over T >= 1 | at T = {float(ds.surge_time[k]):.2f} | "
+              + " | ".join("" for _ in names) + f" | {errors[k]:+.4f} |")
+        print(f"<!-- {path}: wall {float(ds.attrs['wall_time_s']):.0f} s, {ds.attrs['n_particles']} particles, "
+              f"particles_outside max {int(ds.particles_outside.max())}, wall_penetration max "
+              f"{float(ds.wall_penetration.max()):.3f} dx -->")
+    print()
+    for T in TIMES:
+        ref = experiments(T)
+        mean = np.mean(list(ref.values()))
+        print(f"experiments at T = {T:g}: mean {mean:.3f}, series - mean: "
+              + ", ".join(f"{n} {v / mean - 1:+.4f}" for n, v in ref.items()))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

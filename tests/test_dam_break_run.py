@@ -1,0 +1,77 @@
+"""The dam break against the experiments, at a reduced size: cases/dam_break.yaml at L/dx = 20
+(the case ships 40), to T = 4 (about 30 s of CPU on one core).
+
+The front Z = x_front / L (the ``surge_front`` diagnostic) is compared with the experiments' mean
+(Martin & Moyce 1952, n^2 = 2, both columns; Koshizuka & Oka 1996; data/dam_break_front.csv) at
+every frame from T = 1 until that mean reaches the far wall (Z = 4, T ~ 3.3). The tolerance at T
+is the sum of two measured spreads, neither of them sphflow's error:
+- the experiments' own: the largest |Z_series / Z_mean - 1| among the series covering T
+  (1.8-3.8% at T = 1, 1.6-3.2% at 1.5, 0.6-1.6% at 2, 0.6-4.4% at 2.5, 0.3-4.6% at 3);
+- the discretisation's: the largest change of Z between L/dx = 20 and 40 over the compared
+  frames, relative to the experiments' mean: 0.047 at T = 3.2 (3.0-4.7% at most frames, the
+  finer front faster; measured 2026-12-20, both runs' fronts in docs/validation/dam_break.md).
+Measured at L/dx 20: errors +4.4% / +2.2% / -2.2% at T = 1 / 2 / 3, largest +6.2% at T = 1.2,
+where the tolerance is 4.6% + 4.7%; a front 10% too fast or too slow fails at every frame.
+"""
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphflow_std.diagnostics.dam_break import mean_reference
+from sphflow_std.scenes.dam_break import front_reference
+from support import sphflow
+
+CASE = "cases/dam_break.yaml"
+KNOWN_WALL_DEFECT = ("known: free-surface particles left on the left wall as the column falls drift past its "
+                     "surface (0.09 dx at L/dx 20; 0.63 dx at 40, some at |p| ~ 3.5 kPa): the dummy wall extrapolates "
+                     "their near-zero or negative pressure, which does not push them back (a negative one pulls)")
+RESOLUTION_CHANGE = 0.047  # largest |Z(40) - Z(20)| / Z_mean over the compared frames
+
+
+def experiments_spread(T: float) -> float:
+    """The largest relative deviation of one experiment from the experiments' mean at T."""
+    data, mean = front_reference(), mean_reference(front_reference(), T)
+    return max(abs(np.interp(T, t, z) / mean - 1.0) for t, z in data.values() if t[0] <= T <= t[-1])
+
+
+@pytest.fixture(scope="module")
+def run20(tmp_path_factory):
+    out = tmp_path_factory.mktemp("dam_break")
+    done = sphflow("run", CASE, "--set", "discretization.resolution=20", "--set", "output.snapshots=false",
+                   "--out", out)
+    assert done.returncode == 0, done.stderr
+    return xr.open_dataset(out / "dam_break.nc")
+
+
+@pytest.mark.validation
+def test_the_front_follows_the_experiments_within_their_spread_and_the_resolution_change(run20):
+    compared = np.isfinite(run20.surge_front_error.values)
+    T, error = run20.surge_time.values[compared], run20.surge_front_error.values[compared]
+    assert T.min() == pytest.approx(1.0, abs=1e-6) and T.max() > 3.0, "frames from T = 1 to the far wall"
+    tolerance = np.array([experiments_spread(t) for t in T]) + RESOLUTION_CHANGE
+    worst = np.argmax(np.abs(error) - tolerance)
+    assert np.all(np.abs(error) <= tolerance), f"at T = {T[worst]:.2f}: {error[worst]:+.4f}, tolerance {tolerance[worst]:.4f}"
+
+
+@pytest.mark.validation
+def test_no_fluid_particle_gets_among_the_wall_particles(run20):
+    """Robustness: no fluid particle reaches the first wall layer's centres (0.5 dx past a wall
+    surface) or leaves over an end wall, over the run (impact on the far wall included)."""
+    assert float(run20.wall_penetration.max()) < 0.5
+
+
+@pytest.mark.validation
+@pytest.mark.xfail(strict=True, reason=KNOWN_WALL_DEFECT)
+def test_no_fluid_particle_crosses_a_wall_surface(run20):
+    assert int(run20.particles_outside.max()) == 0
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=KNOWN_WALL_DEFECT)
+def test_at_the_shipped_size_no_fluid_particle_gets_among_the_wall_particles(tmp_path):
+    """L/dx 40 as shipped (2 min on one core): measured 0.63 dx deep after T = 3.4 (5 particles
+    past the left wall at y = 1.2-1.8 L)."""
+    done = sphflow("run", CASE, "--set", "output.snapshots=false", "--out", tmp_path)
+    assert done.returncode == 0, done.stderr
+    with xr.open_dataset(tmp_path / "dam_break.nc") as ds:
+        assert float(ds.wall_penetration.max()) < 0.5
