@@ -10,8 +10,8 @@
 # alpha = 0.1, as PySPH's and DualSPHysics's dam breaks ship it (their users compare this case
 # with that setting), acting on approaching pairs only; its equivalent viscosity alpha h c0 / 8
 # = 1.5e-3 m^2/s at L/dx 40 is a numerical one (water's 1e-6 would give Re ~ 5e5, far below
-# anything a few thousand particles resolve; the fluid.nu entry only sets the viscous time-step
-# limit, which does not bind). delta-SPH: the Antuono density diffusion (delta = 0.1).
+# anything a few thousand particles resolve; fluid.nu only sets the viscous time-step limit, which
+# does not bind, and must be > 0 for the operator to run). delta-SPH: the Antuono density diffusion (delta = 0.1).
 # Measured (L/dx 40, this file): the front Z = x_front / L (surge_front: the furthest floor particle
 # connected to the column) against the experiments' mean at T = 1, 2, 3: +7.4%, +1.1%, +2.4%;
 # largest over the compared frames (T = 1 to 3.2): +9.8% at T = 1.2 (the experiments differ from

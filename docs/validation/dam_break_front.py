@@ -5,7 +5,8 @@
 For each dataset (its L/dx from its resolved case): Z at T = 1, 2, 3, each experiment's Z there
 (linear interpolation within its own points, data/dam_break_front.csv), the error against the
 experiments' mean (the ``surge_front_error`` the run recorded) and the largest |error| over the
-compared frames (T >= 1 until the mean reaches the far wall). Then the experiments' own spread.
+compared frames (T >= 1 until the mean reaches the far wall), and against each experiment alone.
+Then the experiments' own spread.
 """
 import sys
 
@@ -28,6 +29,16 @@ def experiments(T):
     return {name: float(np.interp(T, t, z)) for name, (t, z) in front_reference().items() if t[0] <= T <= t[-1]}
 
 
+def worst_against(ds, name):
+    """The largest |Z / Z_series - 1| over the compared frames (T >= 1, the experiments' mean short
+    of the far wall) that the series covers, signed."""
+    t, z = front_reference()[name]
+    T, Z = ds.surge_time.values, ds.surge_front.values
+    keep = np.isfinite(ds.surge_front_error.values) & (T >= t[0]) & (T <= t[-1])
+    errors = Z[keep] / np.interp(T[keep], t, z) - 1.0
+    return float(errors[np.argmax(np.abs(errors))])
+
+
 def main(paths):
     names = sorted(front_reference())
     print("| run | T | Z sphflow | " + " | ".join(f"Z {n}" for n in names) + " | error vs mean |")
@@ -44,6 +55,8 @@ def main(paths):
         k = int(np.nanargmax(np.abs(errors)))
         print(f"| L/dx {resolution} | max over T >= 1 | at T = {float(ds.surge_time[k]):.2f} | "
               + " | ".join("" for _ in names) + f" | {errors[k]:+.4f} |")
+        print(f"| L/dx {resolution} | max over T >= 1, each | | "
+              + " | ".join(f"{worst_against(ds, n):+.4f}" for n in names) + " | |")
         print(f"<!-- {path}: wall {float(ds.attrs['wall_time_s']):.0f} s, {ds.attrs['n_particles']} particles, "
               f"particles_outside max {int(ds.particles_outside.max())}, wall_penetration max "
               f"{float(ds.wall_penetration.max()):.3f} dx -->")
