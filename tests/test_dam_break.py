@@ -132,3 +132,12 @@ def test_the_front_error_is_against_the_experiments_mean_from_T_1_to_the_far_wal
 def test_a_tank_shorter_than_the_column_is_refused():
     with pytest.raises(ValueError, match="must hold the column"):
         SCENE.spacing(SCENE.options(tank_length=0.073), 10)
+
+
+def test_a_front_on_a_scene_without_a_floor_is_refused(tmp_path):
+    """The dam-break diagnostics read the tank from the scene: elsewhere, one message, exit 2."""
+    from support import sphflow
+
+    res = sphflow("validate", "cases/hydrostatic_tank.yaml", "--set", "output.diagnostics=[surge_front]")
+    assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
+    assert "'surge_front' needs the scene's dam_geometry" in res.stderr

@@ -16,8 +16,8 @@ from pydantic import Field
 
 from sphflow.plugin import Options, Variable
 
-# compared from T = 1 (to 1e-6, as a case writes its frame times): earlier, the way the experiments
-# released the column (a gate, a diaphragm) still shows
+# compared from T = 1 (to 1e-6, as a case writes its frame times), as issue 22 asks: before T = 0.83
+# only Koshizuka & Oka has points
 COMPARED_FROM = 1.0
 
 
