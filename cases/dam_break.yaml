@@ -11,19 +11,22 @@
 # with that setting), acting on approaching pairs only; its equivalent viscosity alpha h c0 / 8
 # = 1.5e-3 m^2/s at L/dx 40 is a numerical one (water's 1e-6 would give Re ~ 5e5, far below
 # anything a few thousand particles resolve; fluid.nu only sets the viscous time-step limit, which
-# does not bind, and must be > 0 for the operator to run). delta-SPH: the Antuono density diffusion (delta = 0.1).
+# does not bind, and must be > 0 for the operator to run). delta-SPH: Antuono's diffusion, delta 0.1.
 # Measured (L/dx 40, this file): the front Z = x_front / L (surge_front: the furthest floor particle
 # connected to the column) against the experiments' mean at T = 1, 2, 3: +7.4%, +1.1%, +2.4%;
 # largest over the compared frames (T = 1 to 3.2): +9.8% at T = 1.2 (the experiments differ from
 # their mean by up to 4.6% at T = 1.2 and at T = 3). L/dx 20: +4.4%, +2.2%, -2.2%, largest
-# +6.2% at T = 1.2; the front moves up to 4.7% of Z faster at 40 than at 20 (not converged;
-# docs/validation/dam_break.md, with L/dx 80). Robustness: no particle leaves the tank, but up to 5
-# free-surface particles left on the left wall end past its surface, the deepest 0.63 dx (among
-# the first wall layer) after T = 3.4 (particles_outside, wall_penetration; a known defect).
+# +6.2% at T = 1.2; L/dx 80: +9.7%, +5.5%, +3.2%, largest +9.7% at T = 1. Averaged over the compared
+# frames +1.5% / +4.6% / +4.4% at L/dx 20 / 40 / 80: converged to about +4.5%, while one frame's
+# front jumps by up to 10% between resolutions where the thin tip breaks (docs/validation/dam_break.md).
+# Robustness: no particle leaves the tank, but up to 5 free-surface particles left on the left
+# wall end past its surface, the deepest 0.63 dx (among the first wall layer) after T = 3.4
+# (particles_outside, wall_penetration; 0.66 dx at L/dx 80; a known defect).
 # measured: surge_front_error +7.43e-02 at t=0.08626347 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
 # measured: surge_front_error +1.13e-02 at t=0.17252694 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
 # measured: surge_front_error +2.39e-02 at t=0.25879041 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
-# command: sphflow run cases/dam_break.yaml --out runs && python docs/validation/dam_break_front.py runs/dam_break.nc
+# command: sphflow run cases/dam_break.yaml --out runs && python tests/test_case_headers.py cases/dam_break.yaml runs/dam_break.nc
+# command: python docs/validation/dam_break_front.py runs/dam_break.nc   # the front table, each experiment, the max over T >= 1
 # (119 s wall, one numba thread, load average 6-8 on 2 cores, 2026-12-20)
 name: dam_break
 scene:
@@ -54,4 +57,4 @@ output:
   every: 0.008626347
   snapshots: true
   snapshot_every: 0.043131735
-  diagnostics: [energy, energy_budget, momentum, wall_force, surge_front, column_height, particles_outside]
+  diagnostics: [energy, energy_budget, energy_rates, momentum, wall_force, surge_front, column_height, particles_outside]
