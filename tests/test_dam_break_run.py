@@ -23,8 +23,8 @@ from support import sphflow
 
 CASE = "cases/dam_break.yaml"
 KNOWN_WALL_DEFECT = ("known: free-surface particles left on the left wall as the column falls drift past its "
-                     "surface (0.09 dx at L/dx 20; 0.63 dx at 40, some at |p| ~ 3.5 kPa): the dummy wall extrapolates "
-                     "their near-zero or negative pressure, which does not push them back (a negative one pulls)")
+                     "surface (0.09 dx at L/dx 20; 0.63 dx at 40): isolated particles with few neighbours and "
+                     "pressures far from hydrostatic, which the dummy wall's extrapolated pressure does not hold off")
 RESOLUTION_CHANGE = 0.047  # largest |Z(40) - Z(20)| / Z_mean over the compared frames
 
 
