@@ -1,6 +1,6 @@
 # Lid-driven square cavity at Re = U L / nu = 100 (Ghia, Ghia & Shin, J. Comput. Phys. 48, 1982):
 # a unit box, dummy walls on three sides and a lid sliding at U = 1 m/s. c0 = 10 U (Mach 0.1).
-# t_end = 20 s = 20 L/U: nearly steady from 10 s (E_k within 2% over 10-20 s; docs/validation-walls.md).
+# t_end = 20 s = 20 L/U: nearly steady from 10 s (E_k within 2% over 10-20 s; docs/validation/cavity.md).
 # Re = 1000: cases/sweeps/cavity_re1000.yaml (nu = 1e-3, 40 s, density diffusion).
 # As shipped (MG, L/dx = 40), against Ghia et al.'s tables I (u on x = 0.5) and II (v on y = 0.5)
 # at their 15 interior points, per lid speed (ghia_deviation, one frame): RMS 1.01% (table I) and
@@ -8,7 +8,7 @@
 # and their mean profile is within 0.48% / 0.69% RMS (0.83% / 1.02% max;
 # python docs/validation_walls.py on the snapshots). Reproduced: Ghia's profiles to about 1%,
 # MG and Morris alike (Morris 1.20% / 0.57% on the mean profile). Not resolved by one frame:
-# the order of convergence (docs/validation-walls.md, "Lid-driven cavity").
+# the order of convergence (docs/validation/cavity.md, "Lid-driven cavity").
 # measured: ghia_table_I_rms +1.013e-02 at t=20 (Ghia, Ghia & Shin 1982, table I)
 # measured: ghia_table_II_rms +1.532e-02 at t=20 (Ghia, Ghia & Shin 1982, table II)
 # command: sphflow run cases/cavity.yaml --out runs && python tests/test_case_headers.py cases/cavity.yaml runs/cavity.nc

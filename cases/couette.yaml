@@ -5,7 +5,7 @@
 # the steady profile is reproduced to 0.29% at 1 s, converging (0.37%, 0.29%, 0.18%, 0.11% at
 # L/dx = 15, 20, 30, 40); the start-up is not: 2.5% at t = 0.05 s at every resolution, the
 # start-up at MG's lattice viscosity 0.9325 nu (Morris: 0.66%, converging to 0.36%;
-# cases/sweeps/couette.yaml, docs/validation-walls.md "Couette start-up").
+# cases/sweeps/couette.yaml, docs/validation/channels.md "Couette start-up").
 # measured: velocity_error_l2 +2.929e-03 at t=1 (exact start-up series, docs/channel_references.md)
 # measured: velocity_error_l2 +2.507e-02 at t=0.05 (exact start-up series)
 # command: sphflow run cases/couette.yaml --out runs && python tests/test_case_headers.py cases/couette.yaml runs/couette.nc

@@ -11,7 +11,7 @@
 # speed over the run is 0.19% of sqrt(g H). Reproduced: rest, and the hydrostatic pressure to
 # 0.54% L2 (the model's compressibility alone is 0.39%). Against rho0 g (H - y) the L2 levels off
 # (0.73%, 0.60%, 0.54% at H/dx 20, 24, 40) as the compressibility does not fall with dx; the
-# scheme's own error does (0.57%, 0.43%, 0.23%; docs/validation-walls.md, "Hydrostatic tank").
+# scheme's own error does (0.57%, 0.43%, 0.23%; docs/validation/hydrostatic_tank.md, "Hydrostatic tank").
 # measured: pressure_error_l2 +5.387e-03 at t=3.19275428 (incompressible p = rho0 g (H - y))
 # measured: pressure_equilibrium_error_l2 +2.313e-03 at t=3.19275428 (the fluid's compressible rest state)
 # measured: pressure_compressibility_l2 +3.862e-03 at t=3.19275428 (closed form against rho0 g (H - y))

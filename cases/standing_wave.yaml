@@ -6,7 +6,7 @@
 # reference (reference_energy_decay_rate, a 5x5 determinant checked against Lamb art. 349): the
 # energy of the mode amplitude B(t) decays at 1.101 times the exact rate (fitted after 0.4 s;
 # the frequency 1.4% low). At h/dx = 4/3 this run decays at 1.84 times the exact rate (a lattice
-# mode of sliding particle rows, docs/validation-walls.md); h/dx = 1.6 gives 0.94-1.12 of it at
+# mode of sliding particle rows, docs/notes/standing_wave_row_sliding.md); h/dx = 1.6 gives 0.94-1.12 of it at
 # Re_w 50-5000 (cases/sweeps/standing_wave_h16.yaml). Not a decay measure: the mechanical energy
 # relative to rest (wave_energy), whose acoustic swings of 0.05-0.1 J/m swamp the wave's 0.061 J/m
 # (its fit reads -1.0 times the exact rate here); it is recorded for the energy budget.

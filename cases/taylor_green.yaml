@@ -9,7 +9,7 @@
 # As shipped (MG, L/dx = 50), against the exact solution (reference, velocity_error): E_k is
 # +1.32% above exact at 1 s (fitted decay rate 1.2% slower than exact), the L2 velocity error
 # 1.0%. Reproduced: the exact decay to 1.3%. Not reproduced: convergence, E_k at 1 s stays at
-# +1.3% at L/dx = 100 (docs/validation-walls.md, "Taylor-Green vortex with and without shifting").
+# +1.3% at L/dx = 100 (docs/validation/taylor_green.md, "Taylor-Green vortex with and without shifting").
 # measured: kinetic_energy_error +1.317e-02 at t=1 (exact E_0 e^{2bt})
 # measured: velocity_error_l2 +9.989e-03 at t=1 (exact velocity field)
 # command: sphflow run cases/taylor_green.yaml --out runs && python tests/test_case_headers.py cases/taylor_green.yaml runs/taylor_green.nc

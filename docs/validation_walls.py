@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Print the tables of docs/validation-walls.md from the runs of the wall and periodic cases.
+"""Print the tables of docs/validation/taylor_green.md, channels.md and cavity.md from the runs of
+the wall and periodic cases.
 
     sphflow sweep cases/sweeps/taylor_green.yaml --out sweeps/taylor_green   (or single runs)
     sphflow sweep cases/sweeps/couette.yaml      --out sweeps/couette

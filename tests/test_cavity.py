@@ -2,7 +2,7 @@
 
 The SPH centreline velocities (linear MLS samples of the particles, averaged over the
 snapshots of t = 10-20 s, centrelines.ghia_deviation) are compared with the table's 15
-interior points per line. Measured RMS / largest deviation per lid speed (docs/validation-walls.md):
+interior points per line. Measured RMS / largest deviation per lid speed (docs/validation/cavity.md):
 
     L/dx      MG table I       MG table II      Morris table I   Morris table II
     20        0.0290 / 0.070   0.0139 / 0.030   0.0375 / 0.086   0.0217 / 0.035

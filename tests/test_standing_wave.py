@@ -7,7 +7,7 @@ the continuum: MG's energy decay rate equals the exact linear rate (standing_wav
 checked on its own against Lamb's art. 349 and a Chebyshev solve), Morris's is about half of it
 (0.515 with the no-slip bottom layer's share at kh = pi, where both operators see a shear).
 
-Where it holds (docs/validation-walls.md, rate fitted to the mode amplitude after t = 0.4 s,
+Where it holds (docs/validation/standing_wave.md, rate fitted to the mode amplitude after t = 0.4 s,
 4 s runs): at h/dx = 1.6, lambda/dx = 40, MG 1.119 / 1.101 / 0.940 of the exact rate and
 Morris / MG 0.505 / 0.514 / 0.520 at Re_w 50 / 500 / 5000; at h/dx = 4/3, lambda/dx = 20, MG
 0.970 / 1.042 at Re_w 50 / 500, Morris / MG 0.554 / 0.584. It does not hold at h/dx = 4/3,
@@ -100,7 +100,7 @@ def test_the_claim_holds_at_h_over_dx_1_6_at_every_reynolds_number(tmp_path, re)
 
 
 @pytest.mark.validation
-@pytest.mark.xfail(strict=True, reason="known defect (docs/validation-walls.md, 'The anomaly'): at h/dx = 4/3, "
+@pytest.mark.xfail(strict=True, reason="known defect (docs/notes/standing_wave_row_sliding.md): at h/dx = 4/3, "
                    "lambda/dx >= 40, Re_w >= 500 a lattice row-sliding mode takes an extra 0.05 1/s from the wave")
 def test_mg_rate_is_the_exact_one_at_forty_particles_per_wavelength_and_h_over_dx_4_3(tmp_path):
     """h/dx = 4/3, lambda/dx = 40, Re_w 500, 2 s (about 22 s on a quiet core): MG measured 1.603

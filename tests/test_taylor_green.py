@@ -8,7 +8,7 @@ eps = 0.01), up to the kernel's smoothing of the mode, O((k h)^2) at fixed h/dx.
 (P_V / exact - 1 at L/dx = 25, 50, 100): MG +0.03102, +0.04456, +0.04798, order 1.98, Richardson
 limit +0.04915 against +0.04913; Morris -0.03638, -0.01607, -0.01091, order 1.98, limit
 -0.00915 against -0.00918. What happens after t = 0 (the lattice disorders) is measured in
-docs/validation-walls.md (the slow test checks that h/dx = 2 delays it).
+docs/validation/taylor_green.md (the slow test checks that h/dx = 2 delays it).
 """
 import math
 

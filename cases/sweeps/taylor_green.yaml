@@ -1,5 +1,5 @@
 # Taylor-Green vortex at Re = 100 (issue 14) for MG and Morris at three resolutions, with and
-# without density diffusion (the lattice start disorders from t ~ 0.15 s; docs/validation-walls.md).
+# without density diffusion (the lattice start disorders from t ~ 0.15 s; docs/validation/taylor_green.md).
 base: ../taylor_green.yaml
 set:
   physics.shifting: null   # the case ships fickian shifting; this sweep is the unshifted lattice
