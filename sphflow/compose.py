@@ -255,6 +255,16 @@ def _scene_numbers(scene, case: Case) -> tuple[int, float, int]:
     return dim, dx, n
 
 
+def _h_over_dx(scene, case: Case, kernel, dx: float) -> float:
+    """The case's h/dx (the kernel's default if unset), grown by ``discretization.h_scaling``."""
+    d = case.discretization
+    h_over_dx = d.h_over_dx or kernel.default_h_over_dx
+    if d.h_scaling is None:
+        return h_over_dx
+    dx_ref = float(scene.spacing(case.scene.opts, d.h_scaling.reference_resolution))
+    return h_over_dx * (dx_ref / dx) ** (1.0 - d.h_scaling.exponent)
+
+
 def _min_resolution(scene, case: Case, kernel, dim: int, h_over_dx: float) -> int | None:
     """The smallest resolution whose particles pass MIN_KERNEL_SUM (None beyond 1e5 particles or 1000)."""
     for res in range(1, 1001):
@@ -389,7 +399,7 @@ def compose(case: Case) -> Model:
     if dim not in k.dims:
         raise _refuse(case, "discretization.kernel",
                       f"'{kernel.name}' supports dims {k.dims}, the scene is {dim}D")
-    h_over_dx = case.discretization.h_over_dx or k.default_h_over_dx
+    h_over_dx = _h_over_dx(scene, case, k, dx)
     if h_over_dx < k.min_h_over_dx:
         raise _refuse(case, "discretization.h_over_dx",
                       f"{h_over_dx:g} is too small for '{kernel.name}' (support {k.support:g}h): "

@@ -93,11 +93,22 @@ class Fluid(Strict):
     c0: Real = Field(gt=0, description="artificial sound speed [m s-1], about 10 x max speed")
 
 
+class HScaling(Strict):
+    """h growing slower than dx falls, so the neighbour number grows with resolution: at fixed
+    h/dx SPH's lattice error is a constant (Zhu, Hernquist & Li, ApJ 800, 6, 2015)."""
+
+    exponent: Real = Field(gt=0, le=1, description="h proportional to dx^exponent (1: a fixed h/dx; 0.5: the "
+                                                   "neighbour number grows as 1/dx in 2D)")
+    reference_resolution: Count = Field(ge=1, description="the resolution at which h/dx = discretization.h_over_dx")
+
+
 class Discretization(Strict):
     resolution: Count = Field(ge=1, description="particles per reference length (scene-defined, e.g. L/dx); enough "
                                                 "that a particle can half-fill its kernel support (checked by compose)")
     kernel: PluginChoice = Field(default_factory=lambda: PluginChoice(name="gaussian"))
     h_over_dx: Real | None = Field(None, gt=0, description="smoothing length over spacing; kernel default if unset")
+    h_scaling: HScaling | None = Field(None, description="h/dx = h_over_dx (dx_ref / dx)^(1 - exponent), dx_ref the "
+                                                         "spacing at reference_resolution; null keeps h/dx fixed")
 
 
 def _density_diffusion(value):
