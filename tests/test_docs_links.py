@@ -14,10 +14,6 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = sorted([ROOT / "README.md", *(ROOT / "docs").rglob("*.md")])
 
-# A page linked here before it lands from another branch: skipped only while it is missing.
-# docs/validation/dam_break.md comes with the dam-break branch; delete the entry once merged.
-LANDING_FROM_ANOTHER_BRANCH = {ROOT / "docs" / "validation" / "dam_break.md"}
-
 INLINE_LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 REFERENCE_LINK = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s+.*)?$")
 CODE_SPAN = re.compile(r"(`+).*?\1")
@@ -47,7 +43,7 @@ def broken_links(page: Path, root: Path = ROOT) -> list[str]:
         if not path or WEB.match(path):
             continue
         resolved = (page.parent / path).resolve()
-        if resolved.exists() or resolved in LANDING_FROM_ANOTHER_BRANCH:
+        if resolved.exists():
             continue
         broken.append(f"{page.relative_to(root)}:{number}: {target}")
     return broken
