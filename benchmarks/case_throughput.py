@@ -38,7 +38,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 from run_throughput import ROOT, measure_case  # noqa: E402
 
 from sphflow.compose import compose  # noqa: E402
-from sphflow.config import CaseError, load_case  # noqa: E402
+from sphflow.config import load_case  # noqa: E402
+from sphflow.errors import CaseError  # noqa: E402
 
 FREE = "stretch"
 # case file stem -> what its boundaries are

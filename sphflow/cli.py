@@ -19,11 +19,8 @@ from rich.table import Table
 from . import cli_analysis, cli_outputs, cli_reference, cli_runner, registry
 from .compose import Model, compose
 from .config import Case, load_case, parse_overrides
-from .console import (BAD_INPUT, INTERNAL_ERROR, IO_ERROR, SHOW_TRACEBACK, bad_input, err, fail, internal_error, out,
-                      output_failed)
-
-EXIT = {"completed": 0, "failed": INTERNAL_ERROR, "bad input": BAD_INPUT, "diverged": 3, "io_error": IO_ERROR,
-        "interrupted": 130}
+from .console import SHOW_TRACEBACK, bad_input, err, fail, internal_error, out, output_failed
+from .errors import EXIT, INTERRUPTED_EXIT, IO_ERROR
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Plugin-based SPH for viscous free-surface flows.")
@@ -79,7 +76,7 @@ def run(
                     raise typer.Exit(IO_ERROR) from None
         except Interrupted as exc:
             err.print(f"[red]interrupted[/]: {exc}", soft_wrap=True)
-            raise typer.Exit(EXIT["interrupted"]) from None
+            raise typer.Exit(INTERRUPTED_EXIT) from None
     style = "green" if result.status == "completed" else "red"
     err.print(f"[{style}]{result.status}[/]: {result.message}; {result.n_particles} particles, "
               f"{result.wall_time_s:.1f} s wall, {result.rhs_evaluations} right-hand sides", soft_wrap=True)
@@ -237,7 +234,7 @@ def main() -> None:
         app()
     except KeyboardInterrupt as exc:  # a stop signal outside a run's own handling (sphflow.stopping)
         err.print(f"[red]interrupted[/]{f': {exc}' if str(exc) else ''}", soft_wrap=True)
-        sys.exit(EXIT["interrupted"])
+        sys.exit(INTERRUPTED_EXIT)
     except Exception as exc:
         if os.environ.get(SHOW_TRACEBACK) == "1":
             raise

@@ -12,7 +12,8 @@ from typing import List, Optional
 import typer
 from rich.table import Table
 
-from .config import CaseError, parse_overrides
+from .config import parse_overrides
+from .errors import CaseError
 from .console import bad_input, out as out_console, output_failed
 
 

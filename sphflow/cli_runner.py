@@ -11,10 +11,9 @@ from typing import Optional
 import typer
 from rich.markup import escape
 
-from .config import CaseError
-from .console import IO_ERROR, bad_input, err, fail, out, output_failed
+from .console import bad_input, err, fail, out, output_failed
+from .errors import COMPLETED, DIVERGED, EXIT, FAILED, INTERRUPTED, INTERRUPTED_EXIT, IO_FAILED, CaseError
 
-INTERRUPTED = 130  # a stop signal ended the sweep
 # Above either, `sphflow sweep` asks for --yes. At the ~1.2e5 particle-steps/s one core does
 # under load (docs/performance.md), 1e10 particle-steps are a day of one core; and every run is
 # a `sphflow run` process of its own, 2-4 s of start-up, so 1,000 runs are an hour of start-up
@@ -25,11 +24,11 @@ CONFIRM_PARTICLE_STEPS = 1e10
 
 def _exit_status(manifest) -> int:
     statuses = {record.status for record in manifest.runs.values()}
-    if statuses & {"failed", "interrupted"}:
-        return 1
-    if "io_error" in statuses:
-        return IO_ERROR
-    return 3 if "diverged" in statuses else 0
+    if statuses & {FAILED, INTERRUPTED}:
+        return EXIT[FAILED]
+    if IO_FAILED in statuses:
+        return EXIT[IO_FAILED]
+    return EXIT[DIVERGED] if DIVERGED in statuses else EXIT[COMPLETED]
 
 
 def sweep(
@@ -66,7 +65,7 @@ def sweep(
             output_failed(exc)
         except SweepInterrupted as exc:
             err.print(f"[magenta]interrupted:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
-            raise typer.Exit(INTERRUPTED) from None
+            raise typer.Exit(INTERRUPTED_EXIT) from None
     err.print(manifest.tally())
     print(manifest.path.with_name("sweep.nc"))
     raise typer.Exit(_exit_status(manifest))

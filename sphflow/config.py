@@ -23,6 +23,7 @@ from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fi
 from pydantic_core import PydanticCustomError
 
 from . import registry
+from .errors import CaseError
 
 # Every physical number of a case, core or plugin option, is 0 or has a magnitude in
 # [SMALLEST, LARGEST]. float64 spans 1e-308..1e308, and the right-hand side multiplies about ten
@@ -32,10 +33,6 @@ SMALLEST, LARGEST = 1e-30, 1e30
 MAX_FILE_BYTES = 1 << 20  # a case or sweep file is a few hundred bytes; 1 MiB is not a case file
 MAX_YAML_NODES = 100_000  # values after aliases are expanded (guards against alias bombs)
 MAX_MESSAGE_LINES = 8  # a message lists at most this many problems, then counts the rest
-
-
-class CaseError(ValueError):
-    """Bad input: the CLI prints the message and exits with status 2."""
 
 
 def _not_bool(value):

@@ -7,11 +7,8 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from .config import CaseError
+from .errors import BAD_INPUT, INTERNAL_ERROR, IO_ERROR, CaseError
 
-BAD_INPUT = 2
-IO_ERROR = 4  # an output could not be written (a full disk, an I/O error)
-INTERNAL_ERROR = 1  # a bug in sphflow or a plugin: one line, the traceback only on request
 SHOW_TRACEBACK = "SPHFLOW_TRACEBACK"  # set to 1 for the traceback of an internal error
 
 out = Console()

@@ -13,7 +13,7 @@ from pathlib import Path
 import netCDF4
 import numpy as np
 
-from .config import CaseError
+from .errors import CaseError
 from .plugin import Variable
 
 PARTICLE_DIM = "particle"  # the dimension of every per-particle variable (snapshots, set flags)

@@ -40,7 +40,7 @@ from rich.table import Table
 from scipy.optimize import brentq
 
 from . import budget as energy
-from .config import CaseError
+from .errors import CaseError
 from .runner import Manifest, combine, write_atomic
 
 RESOLUTION_KEY = "discretization.resolution"

@@ -53,18 +53,17 @@ from rich.text import Text
 
 from .checkpoint import checkpoint_path
 from .compose import Model, compose
-from .config import Case, CaseError, _read_yaml, _set_path, case_from_dict
+from .config import Case, _read_yaml, _set_path, case_from_dict
+from .errors import ENDINGS, FINISHED, STATUS_OF_EXIT, CaseError
 from .outdir import dataset_lock, usable_folder
 from .output import PARTICLE_DIM, write_dataset
 
 SWEEP_KEYS = ("base", "set", "grid", "zip")
-STATUSES = ("pending", "running", "completed", "failed", "diverged", "interrupted", "io_error")
-FINAL = ("completed", "diverged")  # a rerun would only repeat these
+STATUSES = ("pending", "running", *ENDINGS)
 STYLE = {"pending": "dim", "running": "cyan", "completed": "green", "failed": "red",
          "diverged": "yellow", "interrupted": "magenta", "io_error": "red"}
 COSTS = {"wall_time_s": "s", "rhs_evaluations": "1", "n_particles": "1"}
 RESERVED = {"time", "status", "run_id", *COSTS}  # names sweep.nc uses for itself
-EXIT_STATUS = {0: "completed", 1: "failed", 3: "diverged", 4: "io_error", 130: "interrupted"}  # of `sphflow run`
 TERM_GRACE_S = 10.0  # a run stopped by SIGTERM finishes its dataset within this, or is killed
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)  # end a sweep, its runs finishing as interrupted
 PASS_ON_SIGNAL = signal.SIGUSR1  # from the sweep to its pool workers: stop your run
@@ -417,7 +416,7 @@ def _dataset_status(path: Path) -> tuple[str | None, str]:
 
 
 def _finished(record: Record, out: Path) -> bool:
-    return record.status in FINAL and _dataset_status(out / "runs" / f"{record.id}.nc")[0] == record.status
+    return record.status in FINISHED and _dataset_status(out / "runs" / f"{record.id}.nc")[0] == record.status
 
 
 def _prepare(sweep: Sweep, out: Path) -> Manifest:
@@ -612,7 +611,7 @@ def _outcome(job: Job, code: int | None) -> tuple[str, str]:
     if code is None:
         return "failed", f"timed out after {job.timeout:g} s"
     status, message = _dataset_status(job.dataset)
-    if code in EXIT_STATUS and status == EXIT_STATUS[code]:
+    if code in STATUS_OF_EXIT and status == STATUS_OF_EXIT[code]:
         return status, message
     return "failed", f"sphflow run exited with status {code}; see the log" + _last_error(job.log_file)
 
@@ -833,7 +832,7 @@ def _as_left(job: Job) -> dict:
     """The record of a run the sweep stopped waiting for: what its dataset says if it finished,
     else interrupted (a rerun resumes it from its checkpoint)."""
     status, message = _dataset_status(job.dataset)
-    if status in FINAL:
+    if status in FINISHED:
         return {"status": status, "message": message}
     return {"status": "interrupted", "message": "the sweep stopped before this run ended"}
 

@@ -13,8 +13,9 @@ import numpy as np
 from . import __version__, registry
 from .checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_stale_temporaries
 from .compose import Model, compose
-from .config import Case, CaseError
+from .config import Case
 from .console import SHOW_TRACEBACK
+from .errors import FINISHED, CaseError
 from .outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, free_bytes, lock_path, refuse_folders,
                      usable_folder)
 from .output import Recorder, part_path, run_state
@@ -54,7 +55,6 @@ def _plugin_attrs(model: Model) -> dict[str, str]:
     return attrs
 
 
-FINISHED = ("completed", "diverged")  # a dataset in place that ended so is not resumable: it would only repeat
 
 
 def _checkpoint_to_resume(case: Case, dataset: Path, note: Callable[[str], None]) -> Checkpoint | None:

@@ -13,6 +13,8 @@ import signal
 import sys
 from contextlib import contextmanager
 
+from .errors import INTERRUPTED_EXIT
+
 SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 
 
@@ -69,5 +71,5 @@ def main() -> None:
         from .cli import main as cli_main
     except Interrupted as exc:
         sys.stderr.write(f"interrupted: {exc} during start-up; nothing was written\n")
-        raise SystemExit(130) from None
+        raise SystemExit(INTERRUPTED_EXIT) from None
     cli_main()

@@ -14,7 +14,7 @@ import pytest
 import xarray as xr
 
 from sphflow.checkpoint import Checkpoint
-from sphflow.config import CaseError
+from sphflow.errors import CaseError
 from sphflow.outdir import dataset_lock
 from support import SPHFLOW, frames_written
 

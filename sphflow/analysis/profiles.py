@@ -30,7 +30,8 @@ import xarray as xr
 
 from sphflow import registry
 from sphflow.compose import compose
-from sphflow.config import CaseError, load_case
+from sphflow.config import load_case
+from sphflow.errors import CaseError
 from sphflow.plugin import Kernel
 from sphflow.simulation import Simulation
 
