@@ -6,7 +6,7 @@ Plugin names are checked against the installed entry points and plugin options a
 plugin's own options model, so a case can only name plugins that exist. Beyond pydantic: keys
 given twice, alias bombs, booleans for numbers, NaN and infinities, and magnitudes outside
 1e-30..1e30 are refused, in plugin options too. What needs the scene and the kernel (enough
-particles, memory, the number of steps) is checked by :func:`sphflow.compose.compose`; the
+particles, memory, the number of steps) is checked by :mod:`sphflow.checks`; the
 rules are listed in docs/stability.md.
 """
 from __future__ import annotations

@@ -11,14 +11,13 @@ normal component is removed there. A law that says it treats a free surface
 (``Shifting.free_surface``) gets the loop variant that does (``#@if SHIFTING_SURFACE``): a
 fluid particle whose kernel sum (fluid and walls) falls below FREE_SURFACE_SUM is on the
 surface and stays in place, one within the kernel support of such a particle shifts only along
-the surface. For any other law a free surface is refused. Dummy walls and periodic seams fill
-the support, a flat free surface half fills it.
+the surface. For any other law a free surface is refused (``checks.shifting_without_a_free_surface``).
+Dummy walls and periodic seams fill the support, a flat free surface half fills it.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .config import CaseError
 from .plugin import ShiftingContext
 from .rhs import RightHandSide
 from .scheme import Chosen
@@ -77,17 +76,3 @@ class Shifter:
         """Shift the fluid rows of (x, v, rho) in place after a step of length dt."""
         self.displacement(x, v, rho, m, dt)
         self.rhs.loop.shift_apply(x, v, rho, self.rhs.n_fluid, self.correct, self.dr, self.du, self.drho)
-
-    def refuse_free_surface(self, x, v, rho, m, where: str) -> None:
-        """CaseError if a fluid particle of the initial state lies at a free surface and the law
-        does not treat one."""
-        if self.treats_surface:
-            return
-        self.displacement(x, v, rho, m, 0.0)
-        low = int(np.count_nonzero(self.conc < FREE_SURFACE_SUM))
-        if low:
-            raise CaseError(f"{where}key 'physics.shifting': '{self.law.name}' does not treat a free surface "
-                            f"with these options (no removal of the shift's normal component there), and {low} fluid "
-                            f"particles have a kernel sum below {FREE_SURFACE_SUM} (smallest {self.conc.min():.3f}): "
-                            f"the scene has one; leave physics.shifting out or give the law an option that treats "
-                            f"it (fickian: free_surface: true)")

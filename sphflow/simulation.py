@@ -17,7 +17,7 @@ import numpy as np
 
 from .checkpoint import Checkpoint
 from .compose import Model
-from .config import CaseError
+from .checks import pushed_axes
 from .health import Diverged, HealthMonitor
 from .neighbors import NonFinitePositions
 from .particles import Particles
@@ -81,7 +81,6 @@ class Simulation:
         stop_if_asked(should_stop, "before building the particles")
         log.info("building the particles (%d)", model.n_particles)
         init = model.scene.build(case.scene.opts, model.scene_context)
-        _check_walls(init.walls, model)
         self.particles = Particles.from_sets(init.sets)
         P = self.particles
         stop_if_asked(should_stop, "after building the particles")
@@ -90,7 +89,7 @@ class Simulation:
         stop_if_asked(should_stop, "after loading the pair loop")
         log.info("the scene's reference and the start energies")
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
-        self.shifter = self._shifter(model) if model.shifting is not None else None
+        self.shifter = Shifter(self.rhs_fn, model.shifting, model.dx) if model.shifting is not None else None
         self.shifted = 0.0  # E_k + E_el + E_pot the shifts changed since the run (or its resumption) began
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
         exact = getattr(model.scene, "reference_at", None)
@@ -98,24 +97,13 @@ class Simulation:
         self.scene_field = lambda name, x, t: getattr(model.scene, name)(case.scene.opts, model.scene_context, x, t)
         self.scene_data = _scene_data(model)
         self.period = np.array(model.period)
-        pushed = _periodic_force_axes(self, model)
+        # a force pushing along a periodic axis (against a no-slip wall: checks.py) has no periodic potential
+        pushed = pushed_axes(self.rhs_fn.forces, self.period, self.particles.x[self.particles.fluid])
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
         wanted = any(getattr(d.plugin, "step_integrals", False) for d in model.diagnostics)
         self.integrals = RateIntegrals(len(BUDGET_TERMS), len(SHIFTING_TERMS)) if wanted else None
         self.start_energy = self._energies_now()  # of the built state: a resumed run has the same
         self._should_stop = should_stop
-
-    def _shifter(self, model: Model) -> Shifter:
-        """The shifting pass; refused for a free surface, or with an integrator whose carried-over
-        data (a first-same-as-last slope) would be stale after the shift and that cannot reset it."""
-        P, case = self.particles, model.case
-        if self.integrator.state() and not hasattr(self.integrator, "reset"):
-            raise CaseError(f"{case.where('physics.shifting')}key 'physics.shifting': integrator "
-                            f"'{model.integrator.name}' carries data across steps and has no reset(), so its state "
-                            f"would not follow the shifted particles; use one that carries nothing across steps")
-        shifter = Shifter(self.rhs_fn, model.shifting, model.dx)
-        shifter.refuse_free_surface(P.x, P.v, P.rho, P.m, case.where("physics.shifting"))
-        return shifter
 
     @property
     def detects_free_surface(self) -> bool:
@@ -349,55 +337,11 @@ class Simulation:
 
 
 def _scene_data(model: Model) -> dict:
-    """The fixed data the diagnostics ask the scene for, computed once; a ValueError of the
-    scene (e.g. no published table at this Reynolds number) refuses the case."""
-    case, out = model.case, {}
-    for d in model.diagnostics:
-        for name in getattr(d.plugin, "scene_data", ()):
-            try:
-                out[name] = getattr(model.scene, name)(case.scene.opts, model.scene_context)
-            except ValueError as exc:
-                raise CaseError(f"{case.where('output')}key 'output.diagnostics': '{d.name}' needs the scene's "
-                                f"{name}: {exc}") from None
-    return out
-
-
-def _check_walls(walls: dict, model: Model) -> None:
-    """A wall may slide along itself, not move through itself (bad input, exit 2)."""
-    for name, wall in walls.items():
-        v = np.asarray(wall.v, dtype=float).reshape(len(wall.m), -1)
-        if not np.any(v):
-            continue
-        if wall.normal is None:
-            raise CaseError(f"scene '{model.case.scene.name}': wall '{name}' moves but gives no normal to check "
-                            f"that it moves along itself")
-        normal = np.asarray(wall.normal, dtype=float).reshape(v.shape)
-        across = np.abs(np.einsum("ij,ij->i", v, normal))
-        if across.max() > 1e-9 * max(np.abs(v).max(), 1e-300):
-            raise CaseError(f"{model.case.where('scene')}key 'scene': wall '{name}' moves with a velocity that is "
-                            f"not tangent to it (normal component {across.max():.3g} m/s); dummy walls do not "
-                            f"move, they may only slide along themselves")
-
-
-def _periodic_force_axes(sim: "Simulation", model: Model) -> list[int]:
-    """The periodic axes along which the body forces have a net mean. Without a no-slip wall to
-    resist it such a force accelerates the fluid forever (bad input); its potential is not
-    periodic either, so the energy check leaves such runs out."""
-    rhs, P = sim.rhs_fn, sim.particles
-    if not rhs.forces or not np.any(sim.period > 0) or P.n_fluid == 0:
-        return []
-    g = np.zeros((P.n_fluid, P.dim))
-    for force, prm in rhs.forces:
-        force.add(P.x[P.fluid], 0.0, prm, g)
-    mean, scale = g.mean(axis=0), max(float(np.abs(g).max()), 1e-300)
-    pushed = [int(a) for a in np.flatnonzero(sim.period > 0) if abs(mean[a]) > 1e-12 * scale]
-    for axis in pushed:
-        wall = model.wall
-        if wall is None or not wall.plugin.no_slip(wall.opts):
-            raise CaseError(f"{model.case.where('physics.forces')}key 'physics.forces': the body force has a mean "
-                            f"{mean[axis]:.3g} m/s^2 along the periodic axis {'xyz'[axis]} and no no-slip wall "
-                            f"resists it: the fluid would accelerate forever")
-    return pushed
+    """The fixed data the diagnostics ask the scene for, computed once (checks.py refused a case
+    whose scene cannot give it)."""
+    case = model.case
+    return {name: getattr(model.scene, name)(case.scene.opts, model.scene_context)
+            for d in model.diagnostics for name in getattr(d.plugin, "scene_data", ())}
 
 
 def right_hand_side(model: Model, n: int, n_fluid: int | None = None) -> RightHandSide:

@@ -146,15 +146,21 @@ def test_a_force_along_a_periodic_axis_needs_a_no_slip_wall(tmp_path):
 
 
 def test_a_wall_moving_across_itself_is_refused():
+    from sphflow.checks import moving_walls_are_tangent
     from sphflow.compose import compose
-    from sphflow.config import CaseError, load_case
+    from sphflow.config import load_case
+    from sphflow.errors import CaseError
     from sphflow.plugin import SetState
-    from sphflow.simulation import _check_walls
 
     model = compose(load_case(POISEUILLE))
-    x = np.zeros((3, 2))
-    normal = np.tile([0.0, 1.0], (3, 1))
-    _check_walls({"lid": SetState("wall", x, np.tile([1e-3, 0.0], (3, 1)), np.ones(3), np.ones(3), normal)}, model)
+    x, normal = np.zeros((3, 2)), np.tile([0.0, 1.0], (3, 1))
+
+    def lid(velocity):
+        return {"lid": SetState("wall", x, np.tile(velocity, (3, 1)), np.ones(3), np.ones(3), normal)}
+
+    moving_walls_are_tangent(lid([1e-3, 0.0]), model)
     with pytest.raises(CaseError, match="not tangent"):
-        _check_walls({"lid": SetState("wall", x, np.tile([1e-3, 1e-4], (3, 1)), np.ones(3), np.ones(3), normal)},
+        moving_walls_are_tangent(lid([1e-3, 1e-4]), model)
+    with pytest.raises(CaseError, match="not tangent"):
+        moving_walls_are_tangent({"lid": SetState("wall", x, np.tile([1e-3, 1e-4], (3, 1)), np.ones(3), np.ones(3), normal)},
                      model)

@@ -1,0 +1,113 @@
+"""Every refusal of a case, through `sphflow validate`, `sphflow run` and `sphflow sweep` alike.
+
+REFUSALS holds one case for each refusal the code has (sphflow/checks.py, and the few compose
+raises while deriving the model): both commands must exit 2 with the same one message, and a
+sweep of that case must exit 2 before its first run starts (no sweep folder made). Before the
+checks were one list, `validate` exited 0 on those marked MOVED (they were found only once
+`run` had built the particles) and a sweep found them inside each child run (exit 1); those
+marked NEW ended as an internal error (exit 1) in both.
+"""
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from sphflow.cli import app
+from test_registry import distribution, on_path  # noqa: F401 (on_path: a fixture)
+
+ROOT = Path(__file__).resolve().parents[1]
+STRETCH, CUBE, TG, CAVITY = "cases/stretch.yaml", "cases/stretch_cube.yaml", "cases/taylor_green.yaml", "cases/cavity.yaml"
+TANK, POISEUILLE, WAVE = "cases/hydrostatic_tank.yaml", "cases/poiseuille.yaml", "cases/standing_wave.yaml"
+SMALL = ("discretization.resolution=20",)
+GRAVITY_X = "physics.forces=[{name: gravity, g: [1.0, 0.0]}]"
+
+# (id, case, --set overrides, words of the message); ids ending in MOVED or NEW are described above
+REFUSALS = [
+    ("scene refuses its options", STRETCH, ("scene.name=spacing_raises",), "refused these options"),
+    ("scene spacing is zero", STRETCH, ("scene.name=zero_spacing",), "particle spacing dx = 0"),
+    ("more particles than int32", STRETCH, ("discretization.resolution=50000",), "exceed the 2^31"),
+    ("scene cannot count", STRETCH, ("scene.name=count_raises",), "cannot count its particles"),
+    ("period of the wrong length", TG, ("physics.boundaries.0.period=[1.0]",), "period has 1 entries"),
+    ("kernel without the dimension", CUBE, ("discretization.kernel=planar_gaussian",), "supports dims (2,)"),
+    ("h/dx too small", STRETCH, ("discretization.h_over_dx=0.5",), "is too small for 'gaussian'"),
+    ("equilibrium force missing", TANK, ("physics.forces=[]",) + SMALL, "in equilibrium with the body force"),
+    ("reference needs its boundary", WAVE, ("physics.boundaries.0.slip=free_slip",), "gives its reference"),
+    ("inviscid where a viscosity is needed", CAVITY, ("fluid.nu=0",), "needs a viscosity"),
+    ("diagnostic needs a scene hook", STRETCH, ("output.diagnostics=[{name: ghia_deviation}]",),
+     "needs the scene's ghia_tables"),
+    ("two periodic handlers", TG, ("physics.boundaries=[{name: periodic, period: [1.0, 1.0]}, "
+                                   "{name: periodic, period: [1.0, 1.0]}]",), "2 periodic handlers"),
+    ("walls without a handler", CAVITY, ("physics.boundaries=[]",) + SMALL, "names no wall handler"),
+    ("period not the scene's", POISEUILLE, ("physics.boundaries.1.period=[1.1e-3, null]",), "0.0011"),
+    ("more memory than the machine", CUBE, ("discretization.resolution=1200",), "GiB, more than this machine"),
+    ("too few particles", STRETCH, ("discretization.resolution=2",), "too few for the gaussian kernel"),
+    ("frames closer than a step", STRETCH, ("output.every=1e-12", "time.t_end=1e-11"), "record less often"),
+    ("too many steps", STRETCH, ("time.t_end=1e9",), "steps are allowed"),
+    ("support larger than the body", STRETCH, SMALL + ("discretization.h_over_dx=10",), "larger than the body"),
+    ("handler refuses the domain", STRETCH, ("physics.boundaries=[{name: dummy_wall}]",), "no wall particles"),
+    ("walls too thin", TANK, ("scene.wall_layers=2",) + SMALL, "thinner than the kernel support"),
+    ("period too short for the kernel", POISEUILLE, ("discretization.resolution=10",), "three kernel supports"),
+    ("snapshots off the frames", STRETCH, ("output.snapshot_every=0.015", "output.every=0.01"),
+     "not a whole multiple of output.every"),
+    ("force does not fit the dimension NEW", STRETCH, ("physics.forces=[{name: gravity, g: [1.0, 0.0, 0.0]}]",),
+     "g has 3 entries for a 2D scene"),
+    ("wall moving through itself MOVED", CAVITY, ("scene.name=through_lid",) + SMALL, "not tangent to it"),
+    ("moving wall without a normal MOVED", CAVITY, ("scene.name=lid_without_normal",) + SMALL, "gives no normal"),
+    ("shifting integrator without reset MOVED", TG, ("time.integrator=kdk_no_reset",) + SMALL, "has no reset()"),
+    ("shifting at a free surface MOVED", STRETCH, ("physics.shifting=fickian",) + SMALL, "does not treat a free surface"),
+    ("no Ghia table at this Re MOVED", CAVITY, ("fluid.nu=0.0025",) + SMALL, "no Ghia et al. table at Re = 400"),
+    ("force along a periodic axis MOVED", TG, (GRAVITY_X,) + SMALL, "accelerate forever"),
+]
+
+
+@pytest.fixture
+def refusing(tmp_path, on_path):
+    """The plugins of tests/refusing_plugins.py, installed as a distribution."""
+    on_path(distribution(tmp_path / "site", "sphflow-refusing", "0.1", {
+        "sphflow.scenes": [f"{name} = refusing_plugins:{name.upper()}"
+                           for name in ("through_lid", "lid_without_normal", "spacing_raises", "zero_spacing",
+                                       "count_raises")],
+        "sphflow.kernels": ["planar_gaussian = refusing_plugins:PLANAR_KERNEL"],
+        "sphflow.integrators": ["kdk_no_reset = refusing_plugins:NoReset"]}))
+
+
+def invoke(*args):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def the_refusal(res, words: str) -> str:
+    """The one message of a bad-input exit (2), which must name ``words``."""
+    assert res.exit_code == 2, (res.exit_code, res.output)
+    assert "Traceback" not in res.output and res.output.count("error:") == 1, res.output
+    message = " ".join(res.output.split())
+    assert words in message, message
+    return message
+
+
+def overrides(sets) -> list[str]:
+    return [a for s in sets for a in ("--set", s)]
+
+
+@pytest.mark.parametrize("case, sets, words", [row[1:] for row in REFUSALS], ids=[row[0] for row in REFUSALS])
+def test_validate_and_run_refuse_alike(tmp_path, refusing, monkeypatch, case, sets, words):
+    monkeypatch.chdir(ROOT)
+    validated = the_refusal(invoke("validate", case, *overrides(sets)), words)
+    ran = the_refusal(invoke("run", case, "--out", tmp_path / "out", *overrides(sets)), words)
+    assert ran == validated
+    assert not (tmp_path / "out").exists() or not list((tmp_path / "out").iterdir())
+
+
+@pytest.mark.parametrize("case, sets, words", [row[1:] for row in REFUSALS], ids=[row[0] for row in REFUSALS])
+def test_a_sweep_refuses_before_its_first_run(tmp_path, refusing, case, sets, words):
+    """A sweep of the refused run (short, so that a sweep that did start it would not take long):
+    exit 2 with the refusal, and no sweep folder, so nothing ran."""
+    given = dict(s.split("=", 1) for s in sets)
+    key, value = next(iter(given.items()))
+    rest = {"time.t_end": "0.02", "output.every": "0.01", **given}
+    del rest[key]
+    sweep = tmp_path / "refused.yaml"
+    sweep.write_text(f"base: {ROOT / case}\nset:\n" + "".join(f"  {k}: {v}\n" for k, v in rest.items())
+                     + f"zip:\n  - {key}: [{value}]\n")
+    out = tmp_path / "sweep"
+    the_refusal(invoke("sweep", sweep, "--out", out), words)
+    assert not out.exists()
