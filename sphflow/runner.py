@@ -54,14 +54,15 @@ from rich.text import Text
 from .checkpoint import checkpoint_path
 from .compose import Model, compose
 from .config import Case, _read_yaml, _set_path, case_from_dict
-from .errors import ENDINGS, FINISHED, STATUS_OF_EXIT, CaseError
+from .errors import (COMPLETED, DIVERGED, ENDINGS, FAILED, FINISHED, INTERRUPTED, IO_FAILED, STATUS_OF_EXIT,
+                     CaseError)
 from .outdir import dataset_lock, usable_folder
 from .output import PARTICLE_DIM, write_dataset
 
 SWEEP_KEYS = ("base", "set", "grid", "zip")
 STATUSES = ("pending", "running", *ENDINGS)
-STYLE = {"pending": "dim", "running": "cyan", "completed": "green", "failed": "red",
-         "diverged": "yellow", "interrupted": "magenta", "io_error": "red"}
+STYLE = {"pending": "dim", "running": "cyan", COMPLETED: "green", FAILED: "red", DIVERGED: "yellow",
+         INTERRUPTED: "magenta", IO_FAILED: "red"}
 COSTS = {"wall_time_s": "s", "rhs_evaluations": "1", "n_particles": "1"}
 RESERVED = {"time", "status", "run_id", *COSTS}  # names sweep.nc uses for itself
 TERM_GRACE_S = 10.0  # a run stopped by SIGTERM finishes its dataset within this, or is killed
@@ -556,7 +557,7 @@ def execute(job: Job) -> Ended:
     same files beside it."""
     start = time.perf_counter()
     if _PASS_ON.received:  # a pool worker handed this job as the sweep was being stopped
-        return Ended("interrupted", "the sweep was stopped before this run started", 0.0)
+        return Ended(INTERRUPTED, "the sweep was stopped before this run started", 0.0)
     env = {**os.environ, **({"NUMBA_NUM_THREADS": "1"} if job.single_thread else {})}
     cmd = [sys.executable, "-m", "sphflow", "run", job.case_file, "--out", job.runs_dir]
     with open(job.log_file, "a") as log:
@@ -565,7 +566,7 @@ def execute(job: Job) -> Ended:
         try:
             cmd += _resume_or_clear(job.dataset)
         except CaseError as exc:  # another process writes this dataset
-            return Ended("failed", str(exc), time.perf_counter() - start)
+            return Ended(FAILED, str(exc), time.perf_counter() - start)
         log.write(shlex.join(cmd) + "\n")
         log.flush()
         child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, env=env,
@@ -609,11 +610,11 @@ def _wait(child: subprocess.Popen, timeout: float | None) -> int | None:
 
 def _outcome(job: Job, code: int | None) -> tuple[str, str]:
     if code is None:
-        return "failed", f"timed out after {job.timeout:g} s"
+        return FAILED, f"timed out after {job.timeout:g} s"
     status, message = _dataset_status(job.dataset)
     if code in STATUS_OF_EXIT and status == STATUS_OF_EXIT[code]:
         return status, message
-    return "failed", f"sphflow run exited with status {code}; see the log" + _last_error(job.log_file)
+    return FAILED, f"sphflow run exited with status {code}; see the log" + _last_error(job.log_file)
 
 
 def _last_error(log_file: str) -> str:
@@ -834,14 +835,14 @@ def _as_left(job: Job) -> dict:
     status, message = _dataset_status(job.dataset)
     if status in FINISHED:
         return {"status": status, "message": message}
-    return {"status": "interrupted", "message": "the sweep stopped before this run ended"}
+    return {"status": INTERRUPTED, "message": "the sweep stopped before this run ended"}
 
 
 def _ended(future) -> dict:
     try:
         return asdict(future.result())
     except Exception as exc:  # the worker itself failed: a lost Dask worker, a broken pool
-        return {"status": "failed", "message": f"worker error: {exc!r}"}
+        return {"status": FAILED, "message": f"worker error: {exc!r}"}
 
 
 # ---------------------------------------------------------------------------------------------

@@ -18,6 +18,7 @@ import numpy as np
 from .checkpoint import Checkpoint
 from .compose import Model
 from .checks import pushed_axes
+from .errors import COMPLETED, DIVERGED, INTERRUPTED
 from .health import Diverged, HealthMonitor
 from .neighbors import NonFinitePositions
 from .particles import Particles
@@ -61,7 +62,7 @@ def _frames_between(interval: float | None, every: float) -> int:
 
 @dataclass
 class Outcome:
-    status: str  # completed | diverged | interrupted | failed (an internal error)
+    status: str  # errors.COMPLETED, DIVERGED, INTERRUPTED or FAILED (an internal error)
     message: str
     t: float
     steps: int
@@ -322,18 +323,18 @@ class Simulation:
                     evaluations = self.rhs_fn.evaluations
                     emit()
                 if should_stop():
-                    return Outcome("interrupted", f"stopped on request at t = {t:.6g} s, step {steps}", t, steps)
+                    return Outcome(INTERRUPTED, f"stopped on request at t = {t:.6g} s, step {steps}", t, steps)
         except _StepAbandoned:
             self.rhs_fn.evaluations = evaluations
-            return Outcome("interrupted", f"stopped on request at t = {t:.6g} s, step {steps} (the step under way "
+            return Outcome(INTERRUPTED, f"stopped on request at t = {t:.6g} s, step {steps} (the step under way "
                                           "was abandoned)", t, steps)
         except (Diverged, NonFinitePositions) as exc:
             if isinstance(exc, NonFinitePositions):
                 exc = Diverged("non-finite state", str(exc), "time step too large (lower time.cfl) or a tensile instability")
-            return Outcome("diverged", f"{exc} (t = {t:.6g} s, step {steps})", t, steps)
+            return Outcome(DIVERGED, f"{exc} (t = {t:.6g} s, step {steps})", t, steps)
         except KeyboardInterrupt:
-            return Outcome("interrupted", f"interrupted at t = {t:.6g} s, step {steps}", t, steps)
-        return Outcome("completed", f"reached t = {t:.6g} s in {steps} steps", t, steps)
+            return Outcome(INTERRUPTED, f"interrupted at t = {t:.6g} s, step {steps}", t, steps)
+        return Outcome(COMPLETED, f"reached t = {t:.6g} s in {steps} steps", t, steps)
 
 
 def _scene_data(model: Model) -> dict:
