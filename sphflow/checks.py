@@ -384,6 +384,17 @@ def shifting_without_a_free_surface(model: Model, start: Start) -> None:
                      f"law an option that treats it (fickian: free_surface: true)")
 
 
+def scene_gives_its_reference(model: Model, start: Start) -> None:
+    """The scene's reference must exist for these options and this fluid (the standing wave's
+    linear mode, for one: none when the wave is overdamped)."""
+    case = model.case
+    try:
+        model.scene.reference(case.scene.opts, model.scene_context)
+    except (ValueError, ArithmeticError) as exc:
+        raise refuse(case, "scene", f"'{case.scene.name}' gives no reference for these options and fluid "
+                                    f"({exc.__class__.__name__}: {exc})") from None
+
+
 def scene_data_available(model: Model, start: Start) -> None:
     """The fixed data the diagnostics ask the scene for; a ValueError of the scene (e.g. no
     published table at this Reynolds number) refuses the case."""
@@ -430,7 +441,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, intervals_land_on_frames,
     forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
-    scene_data_available, periodic_forces_are_resisted,
+    scene_gives_its_reference, scene_data_available, periodic_forces_are_resisted,
 ]
 
 

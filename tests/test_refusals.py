@@ -5,7 +5,8 @@ raises while deriving the model): both commands must exit 2 with the same one me
 sweep of that case must exit 2 before its first run starts (no sweep folder made). Before the
 checks were one list, `validate` exited 0 on those marked MOVED (they were found only once
 `run` had built the particles) and a sweep found them inside each child run (exit 1); those
-marked NEW ended as an internal error (exit 1) in both.
+marked NEW were not refused at all: `run` ended in an internal error (exit 1), and `validate` with
+it (a force's parameters, which it computes) or exited 0 (a scene's reference, which it does not).
 """
 from pathlib import Path
 
@@ -55,6 +56,7 @@ REFUSALS = [
     ("moving wall without a normal MOVED", CAVITY, ("scene.name=lid_without_normal",) + SMALL, "gives no normal"),
     ("shifting integrator without reset MOVED", TG, ("time.integrator=kdk_no_reset",) + SMALL, "has no reset()"),
     ("shifting at a free surface MOVED", STRETCH, ("physics.shifting=fickian",) + SMALL, "does not treat a free surface"),
+    ("no reference for these options NEW", WAVE, ("fluid.nu=1.0",), "the wave may be overdamped"),
     ("no Ghia table at this Re MOVED", CAVITY, ("fluid.nu=0.0025",) + SMALL, "no Ghia et al. table at Re = 400"),
     ("force along a periodic axis MOVED", TG, (GRAVITY_X,) + SMALL, "accelerate forever"),
 ]
