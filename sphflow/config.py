@@ -6,7 +6,7 @@ Plugin names are checked against the installed entry points and plugin options a
 plugin's own options model, so a case can only name plugins that exist. Beyond pydantic: keys
 given twice, alias bombs, booleans for numbers, NaN and infinities, and magnitudes outside
 1e-30..1e30 are refused, in plugin options too. What needs the scene and the kernel (enough
-particles, memory, the number of steps) is checked by :func:`sphflow.compose.compose`; the
+particles, memory, the number of steps) is checked by :mod:`sphflow.checks`; the
 rules are listed in docs/stability.md.
 """
 from __future__ import annotations
@@ -23,6 +23,7 @@ from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fi
 from pydantic_core import PydanticCustomError
 
 from . import registry
+from .errors import CaseError
 from .terms import TERMS
 
 # Every physical number of a case, core or plugin option, is 0 or has a magnitude in
@@ -33,10 +34,6 @@ SMALLEST, LARGEST = 1e-30, 1e30
 MAX_FILE_BYTES = 1 << 20  # a case or sweep file is a few hundred bytes; 1 MiB is not a case file
 MAX_YAML_NODES = 100_000  # values after aliases are expanded (guards against alias bombs)
 MAX_MESSAGE_LINES = 8  # a message lists at most this many problems, then counts the rest
-
-
-class CaseError(ValueError):
-    """Bad input: the CLI prints the message and exits with status 2."""
 
 
 def _not_bool(value):
