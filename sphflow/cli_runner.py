@@ -106,7 +106,8 @@ def _run_status(target: Path) -> str:
 def report(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
     """Error against the scene's reference beside cost, convergence orders and the Pareto plot.
 
-    Writes DIR/report.md and DIR/pareto.png and prints the tables."""
+    Writes DIR/report.md and DIR/pareto.png, and where the runs recorded a gap to the reference
+    DIR/time_to_accuracy.csv and .png (the cheapest run per formulation within 10/5/2/1%); prints the tables."""
     from .report import make_report, report_tables
 
     with bad_input():
