@@ -220,9 +220,9 @@ class Case(Strict):
     def to_dict(self) -> dict:
         """Plain data with plugin choices written as in YAML (round-trips through load)."""
         data = self.model_dump(mode="json")
-        for key in _RECORDED_WHEN_NAMED:  # a case without them reads and records as before they existed
-            if data["physics"][key] is None:
-                del data["physics"][key]
+        for section, key in _RECORDED_WHEN_NAMED:  # a case without them reads and records as before they existed
+            if data[section][key] is None:
+                del data[section][key]
         for key, _, choice in self.plugin_choices():
             _set_path(data, key.split("."), choice.as_yaml())
         return data
@@ -231,7 +231,10 @@ class Case(Strict):
         return yaml.safe_dump(self.to_dict(), sort_keys=False)
 
 
-_RECORDED_WHEN_NAMED = ("pressure_gradient", "continuity", "shifting")  # slots added after case files were recorded
+# (section, key) of options added after case files were recorded: left out of the record while
+# null, so older checkpoints resume and a sweep's run ids (a hash of the record) stay the same
+_RECORDED_WHEN_NAMED = (("physics", "pressure_gradient"), ("physics", "continuity"), ("physics", "shifting"),
+                        ("discretization", "h_scaling"))
 
 
 # ---------------------------------------------------------------------------------------------

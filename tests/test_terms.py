@@ -6,6 +6,8 @@ without a field) fails when sphflow is imported, not in a user's run.
 """
 import dataclasses
 
+from pathlib import Path
+
 import pytest
 
 from sphflow import config, registry
@@ -51,6 +53,16 @@ def test_the_schema_offers_the_new_groups_choices():
         enum = set(physics[key]["anyOf"][0]["enum"])
         assert names <= enum, enum
         assert {"type": "null"} in physics[key]["anyOf"]  # null: the default
+
+
+@pytest.mark.parametrize("name", ["stretch", "taylor_green", "cavity"])
+def test_a_shipped_case_records_exactly_as_before_the_new_options(name):
+    """Regression guard: tests/data/record_NAME.yaml is cases/NAME.yaml's record written by main
+    at 4d5444a, before pressure_gradient, continuity and h_scaling existed. A checkpoint compares
+    this record and a sweep's run id hashes it, so any change would refuse every older --resume
+    and rerun every older sweep."""
+    data = Path(__file__).parent / "data"
+    assert load_case(f"cases/{name}.yaml").to_yaml() == (data / f"record_{name}.yaml").read_text()
 
 
 def test_a_case_without_the_new_slots_records_as_before():
