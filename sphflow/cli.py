@@ -91,7 +91,11 @@ def _reference_line(dataset: Path) -> None:
     reference and the gap (stdout keeps only the dataset's path, for scripts)."""
     from .report import reference_line
 
-    line = reference_line(dataset)
+    try:
+        line = reference_line(dataset)
+    except Exception as exc:  # the summary of a completed run never changes its exit status
+        _note(f"no summary line ({exc.__class__.__name__}: {exc})")
+        return
     if line is not None:
         err.print(f"[bold]{escape(line)}[/]", highlight=False, soft_wrap=True)
 

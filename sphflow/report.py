@@ -326,9 +326,8 @@ def reference_line(dataset: str | Path) -> str | None:
     with xr.open_dataset(dataset) as ds:
         if GAP not in ds or "kinetic_energy_exact" not in ds or not np.isfinite(ds[GAP][-1]):
             return None
-        ek, exact = (float(ds[name][-1] / ds[name][0]) for name in ("kinetic_energy", "kinetic_energy_exact"))
-        return (f"E_k/E_k0 at t = {float(ds.time[-1]):g}: {ek:.4f} (reference {exact:.4f}, "
-                f"gap {100 * float(ds[GAP][-1]):+.1f}%)")
+        gap, exact = float(ds[GAP][-1]), float(ds.kinetic_energy_exact[-1] / ds.kinetic_energy_exact[0])
+        return f"E_k/E_k0 at t = {float(ds.time[-1]):g}: {exact * (1 + gap):.4f} (reference {exact:.4f}, gap {100 * gap:+.1f}%)"
 
 
 def _load(out: Path) -> tuple[list[Formulation], str]:

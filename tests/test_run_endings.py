@@ -62,6 +62,9 @@ def test_a_completed_run_ends_with_its_gap_to_the_reference(tmp_path):
     res = subprocess.run(_run_args(tmp_path / "without", "--set", "output.diagnostics=[energy]"),
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0 and "E_k/E_k0" not in res.stderr, res.stderr
+    res = subprocess.run(_run_args(tmp_path / "alone", "--set", "output.diagnostics=[reference]"),
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and res.stderr.strip().splitlines()[-1] == last, res.stderr  # no kinetic_energy recorded
 
 
 def _run_args(out, *extra):
