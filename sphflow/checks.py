@@ -58,7 +58,12 @@ def h_over_dx(case: Case, kernel, scene, dx: float) -> float:
     ratio = d.h_over_dx or kernel.default_h_over_dx
     if d.h_scaling is None:
         return ratio
-    dx_ref = float(scene.spacing(case.scene.opts, d.h_scaling.reference_resolution))
+    try:
+        dx_ref = float(scene.spacing(case.scene.opts, d.h_scaling.reference_resolution))
+    except Exception as exc:
+        raise refuse(case, "discretization.h_scaling", f"scene '{case.scene.name}' has no spacing at "
+                     f"reference_resolution = {d.h_scaling.reference_resolution} ({exc.__class__.__name__}: "
+                     f"{exc})") from None
     return ratio * (dx_ref / dx) ** (1.0 - d.h_scaling.exponent)
 
 
@@ -101,9 +106,10 @@ def kernel_fits_dimension(model: Model, start: Start) -> None:
 def kernel_is_wide_enough(model: Model, start: Start) -> None:
     k, ratio = model.kernel.plugin, h_over_dx(model.case, model.kernel.plugin, model.scene, model.dx)
     if ratio < k.min_h_over_dx:
-        raise refuse(model.case, "discretization.h_over_dx",
-                     f"{ratio:g} is too small for '{model.kernel.name}' (support {k.support:g}h): "
-                     f"use at least {k.min_h_over_dx:.3g}")
+        scaled = model.case.discretization.h_scaling is not None
+        raise refuse(model.case, "discretization.h_scaling" if scaled else "discretization.h_over_dx",
+                     f"{'h/dx scaled to ' * scaled}{ratio:g} is too small for '{model.kernel.name}' (support "
+                     f"{k.support:g}h): use at least {k.min_h_over_dx:.3g}")
 
 
 def required_plugins(model: Model, start: Start) -> None:
@@ -139,6 +145,16 @@ def diagnostics_hooks(model: Model, start: Start) -> None:
             if not hasattr(model.scene, hook):
                 raise refuse(case, "output.diagnostics", f"'{d.name}' needs the scene's {hook}, which scene "
                                                          f"'{case.scene.name}' does not provide")
+
+
+def diagnostics_accept_the_case(model: Model, start: Start) -> None:
+    """A diagnostic's options that do not fit the case (e.g. probe points of another dimension):
+    its ``variables(dim, opts)`` raises ValueError, which refuses the case before the run starts."""
+    for i, d in enumerate(model.diagnostics):
+        try:
+            d.plugin.variables(model.dim, d.opts)
+        except ValueError as exc:
+            raise refuse(model.case, f"output.diagnostics.{i}", f"'{d.name}': {exc}") from None
 
 
 def one_handler_per_role(model: Model, start: Start) -> None:
@@ -409,8 +425,7 @@ def scene_data_available(model: Model, start: Start) -> None:
             try:
                 getattr(model.scene, name)(case.scene.opts, model.scene_context)
             except ValueError as exc:
-                raise CaseError(f"{case.where('output')}key 'output.diagnostics': '{d.name}' needs the scene's "
-                                f"{name}: {exc}") from None
+                raise refuse(case, "output.diagnostics", f"'{d.name}' needs the scene's {name}: {exc}") from None
 
 
 def pushed_axes(forces, period: np.ndarray, x: np.ndarray) -> dict[int, float]:
@@ -441,6 +456,7 @@ def periodic_forces_are_resisted(model: Model, start: Start) -> None:
 
 CHECKS: list[Callable[[Model, Start], None]] = [
     kernel_fits_dimension, kernel_is_wide_enough, required_plugins, viscosity, diagnostics_hooks,
+    diagnostics_accept_the_case,
     one_handler_per_role, walls_have_a_handler, periods_match_the_scene,
     memory, enough_particles, frames_not_too_close, bounded_steps, kernel_within_the_body,
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, intervals_land_on_frames,

@@ -31,3 +31,9 @@ def test_at_the_reference_resolution_and_with_exponent_one_h_is_unchanged():
 def test_bad_scaling_is_refused_at_its_key(value):
     with pytest.raises(CaseError, match="h_scaling"):
         _model("discretization.resolution=40", f"discretization.h_scaling={value}")
+
+
+def test_a_scaling_that_shrinks_h_below_the_kernel_is_refused_at_its_key():
+    with pytest.raises(CaseError, match="discretization.h_scaling.*scaled to"):
+        _model("discretization.resolution=10", "discretization.h_over_dx=0.7",
+               "discretization.h_scaling={exponent: 0.5, reference_resolution: 40}")

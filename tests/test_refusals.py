@@ -34,6 +34,8 @@ REFUSALS = [
     ("equilibrium force missing", TANK, ("physics.forces=[]",) + SMALL, "in equilibrium with the body force"),
     ("reference needs its boundary", WAVE, ("physics.boundaries.0.slip=free_slip",), "gives its reference"),
     ("inviscid where a viscosity is needed", CAVITY, ("fluid.nu=0",), "needs a viscosity"),
+    ("diagnostic options that do not fit the case NEW", STRETCH,
+     ("output.diagnostics=[{name: pressure_probe, points: [[0.1, 0.2, 0.3]]}]",), "3 coordinates for a 2D case"),
     ("diagnostic needs a scene hook", STRETCH, ("output.diagnostics=[{name: ghia_deviation}]",),
      "needs the scene's ghia_tables"),
     ("two periodic handlers", TG, ("physics.boundaries=[{name: periodic, period: [1.0, 1.0]}, "

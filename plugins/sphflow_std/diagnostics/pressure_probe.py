@@ -52,7 +52,7 @@ class PressureProbe:
     options = ProbeOptions
 
     def variables(self, dim, opts):
-        if len(opts.points[0]) != dim:
+        if len(opts.points[0]) != dim:  # refused before the run by sphflow's checks
             raise ValueError(f"probe points have {len(opts.points[0])} coordinates for a {dim}D case")
         return {f"pressure_probe_{k}": Variable("Pa", f"pressure at {tuple(point)} m (Shepard sum within 2h)")
                 for k, point in enumerate(opts.points)}
