@@ -66,12 +66,18 @@ def test_no_fluid_particle_crosses_a_wall_surface(run20):
     assert int(run20.particles_outside.max()) == 0
 
 
+@pytest.fixture(scope="module")
+def run40(tmp_path_factory):
+    """L/dx 40 as shipped (2 min on one core); a failing run is an error of the fixture, not the
+    expected failure below."""
+    out = tmp_path_factory.mktemp("dam_break_40")
+    done = sphflow("run", CASE, "--set", "output.snapshots=false", "--out", out, timeout=3600)
+    assert done.returncode == 0, done.stderr
+    return xr.open_dataset(out / "dam_break.nc")
+
+
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=KNOWN_WALL_DEFECT)
-def test_at_the_shipped_size_no_fluid_particle_gets_among_the_wall_particles(tmp_path):
-    """L/dx 40 as shipped (2 min on one core): measured 0.63 dx deep after T = 3.4 (5 particles
-    past the left wall at y = 1.2-1.8 L)."""
-    done = sphflow("run", CASE, "--set", "output.snapshots=false", "--out", tmp_path)
-    assert done.returncode == 0, done.stderr
-    with xr.open_dataset(tmp_path / "dam_break.nc") as ds:
-        assert float(ds.wall_penetration.max()) < 0.5
+def test_at_the_shipped_size_no_fluid_particle_gets_among_the_wall_particles(run40):
+    """Measured 0.63 dx deep after T = 3.4 (5 particles past the left wall at y = 1.2-1.8 L)."""
+    assert float(run40.wall_penetration.max()) < 0.5

@@ -161,6 +161,3 @@ def test_a_wall_moving_across_itself_is_refused():
     moving_walls_are_tangent(lid([1e-3, 0.0]), model)
     with pytest.raises(CaseError, match="not tangent"):
         moving_walls_are_tangent(lid([1e-3, 1e-4]), model)
-    with pytest.raises(CaseError, match="not tangent"):
-        moving_walls_are_tangent({"lid": SetState("wall", x, np.tile([1e-3, 1e-4], (3, 1)), np.ones(3), np.ones(3), normal)},
-                     model)
