@@ -16,6 +16,7 @@ import xarray as xr
 from rich.console import Console
 from typer.testing import CliRunner
 
+from sphflow.checkpoint import checkpoint_path
 from sphflow.cli_runner import status, sweep
 from sphflow.report import pareto_front, richardson
 from sphflow.runner import Manifest, load_sweep, run_sweep, status_table
@@ -172,11 +173,13 @@ def test_a_worker_that_dies_fails_only_its_run_which_resume_continues(tmp_path):
                              "run_sweep(load_sweep(sys.argv[1]), sys.argv[2], workers=1)",
                              str(sweep_file(tmp_path, body)), str(out)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline, victim = time.time() + 120, None
+    deadline, victim = time.time() + 300, None
     while time.time() < deadline and victim is None:
         parts = list((out / "runs").glob("*.nc.part")) if (out / "runs").exists() else []
         pids = _children_running(out)
-        if parts and pids and any(p.stat().st_size > 20_000 for p in parts):
+        # killed once it has a checkpoint to resume from, whatever the load (a fixed size of the
+        # .part came before the first checkpoint on a loaded machine, and the rerun started afresh)
+        if pids and any(checkpoint_path(p.with_name(p.name[:-len(".part")])).exists() for p in parts):
             victim = pids[0]
         time.sleep(0.05)
     assert victim is not None
