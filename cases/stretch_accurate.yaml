@@ -4,7 +4,9 @@
 # and a neighbour number that grows with resolution, h ~ dx^(1/2) from h/dx = 4/3 at L/dx = 20
 # (h/dx = 3.27 here), L/dx = 120, kick-drift-kick. Why: at h/dx = 4/3 MG over-dissipates on the
 # stretched lattice before shifting regularises it; at larger h/dx that early error is gone and
-# the late one falls with resolution (docs/validation.md, "Where sphflow stands").
+# the late one falls with resolution (docs/validation.md, "Where sphflow stands"). At these h/dx
+# the growing neighbour number does the work, not the shifting: at L/dx 80 (h/dx 2.67) shifting
+# moves the gap at t A0 = 1 from -1.19% to -1.15% only (docs/continuum/budget.py on both runs).
 # As shipped, against the independent continuum solution (Taylor-Hood finite elements,
 # docs/continuum.md), the gap (E_k/E_k0)_SPH / (E_k/E_k0)_continuum - 1 is +0.81% / +0.98% / +0.76% /
 # +0.24% at t A0 = 0.25 / 0.5 / 0.75 / 1, largest +0.984% at t A0 = 0.48 (E_k(1)/E_k0 = 0.1849
