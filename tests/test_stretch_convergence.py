@@ -40,7 +40,7 @@ def test_free_surface_shifting_turns_the_stalled_paper_setting_into_a_converging
 @pytest.mark.slow
 def test_the_accurate_case_stays_within_one_percent_of_the_continuum(tmp_path):
     """cases/stretch_accurate.yaml as shipped: |gap| <= 1% at every recorded t A0 in [0, 1], the
-    target of issue 18 (measured: largest 0.984% at t A0 = 0.48; about 17 minutes on one core)."""
+    target of issue 18 (measured: largest 0.983% at t A0 = 0.48; about 5 minutes of CPU on one core)."""
     res = sphflow("run", ROOT / "cases/stretch_accurate.yaml", "--out", str(tmp_path), timeout=4 * 3600)
     assert res.returncode == 0, res.stderr
     with xr.open_dataset(tmp_path / "stretch_accurate.nc") as ds:
