@@ -40,6 +40,7 @@ import io
 import itertools
 import json
 import math
+import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -515,11 +516,11 @@ def _plot_front(formulations: list[Formulation], path: Path) -> None:
     """Particle right-hand sides against the largest |gap|, log-log: each formulation's completed
     runs (labelled by resolution) and its front, the least cost that reaches a given gap, as a
     step line; the targets as dotted lines."""
-    fig, (ax,) = _figure(size=(7.0, 5.0))
+    fig, (ax,) = _figure(size=(7.0, 5.0 + 0.3 * len(formulations)))
     for f in formulations:
         gap, cost = f.recorded[GAP].largest, f.particle_rhs
         ok = (f.status == "completed") & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
-        (points,) = ax.loglog(gap[ok], cost[ok], "o", label=f.label)
+        (points,) = ax.loglog(gap[ok], cost[ok], "o", label=textwrap.fill(f.label, 100))
         _annotate_resolutions(ax, gap[ok], cost[ok], f.resolution[ok])
         front = pareto_front(cost[ok], gap[ok])[::-1]  # by increasing gap
         if len(front):
@@ -529,9 +530,8 @@ def _plot_front(formulations: list[Formulation], path: Path) -> None:
         ax.annotate(f"{target:.0%}", (target, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                     textcoords="offset points", fontsize="x-small", color="0.4")
     ax.set(xlabel="largest |gap| over time, gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1",
-           ylabel="particle right-hand sides (particles x rhs evaluations)",
-           title="time to accuracy: cost of each run, each formulation's front")
-    ax.legend(fontsize="small")
+           ylabel="particle right-hand sides", title="time to accuracy: each run's cost, each formulation's front")
+    fig.legend(loc="outside lower center", fontsize="x-small")  # below the axes: labels are long
     _save(fig, path)
 
 
