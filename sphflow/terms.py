@@ -22,9 +22,8 @@ class Term:
     ``kind`` names it in the registry and in messages; ``group`` is its entry-point group;
     ``contract`` what a registered object must be (a sphflow.plugin description or protocol),
     ``as_class`` if it is registered as a class (sphflow instantiates it per run). ``key`` is
-    where a case names it (a dotted path of the case model), ``many`` if that is a list,
-    ``optional`` if the case may leave it out (null, or a default the model picks). ``slot`` is
-    the field of the model and the scheme that holds the resolved plugin (None for a group the
+    where a case names it (a dotted path of the case model), ``many`` if that is a list.
+    ``slot`` is the field of the model and the scheme that holds the resolved plugin (None for a group the
     right-hand side does not hold; for a list, the one the loop calls: the wall handler among
     the boundaries), and ``loop`` the functions the generated loop imports from it by target,
     {global name in the loop module: attribute of the plugin} (empty: not in the loop).
@@ -39,7 +38,6 @@ class Term:
     key: str
     slot: str | None = None
     many: bool = False
-    optional: bool = False
     as_class: bool = False
     loop: dict[str, str] = field(default_factory=dict)
     default: str = ""  # the plugin a case that names none gets ("": none, or what compose derives)
@@ -48,24 +46,24 @@ class Term:
 TERMS = (
     Term("kernel", "sphflow.kernels", Kernel, "discretization.kernel", slot="kernel",
          loop={"kernel_w": "w", "kernel_dwq": "dwq", "kernel_d2w": "d2w"}),
-    Term("viscous", "sphflow.viscous", ViscousOperator, "physics.viscous", slot="viscous", optional=True,
+    Term("viscous", "sphflow.viscous", ViscousOperator, "physics.viscous", slot="viscous",
          loop={"viscous_pair": "pair"}),
     Term("eos", "sphflow.equations_of_state", EquationOfState, "physics.equation_of_state", slot="eos",
          loop={"eos_pressure": "pressure", "eos_density": "density", "eos_internal_energy": "internal_energy"}),
     Term("pressure_gradient", "sphflow.pressure_gradient", PressureGradient, "physics.pressure_gradient",
-         slot="pressure_gradient", optional=True, loop={"pressure_pair": "pair"}, default="sum"),
-    Term("continuity", "sphflow.continuity", Continuity, "physics.continuity", slot="continuity", optional=True,
+         slot="pressure_gradient", loop={"pressure_pair": "pair"}, default="sum"),
+    Term("continuity", "sphflow.continuity", Continuity, "physics.continuity", slot="continuity",
          loop={"continuity_pair": "pair", "continuity_rate": "rate"}, default="volume"),
     Term("density_diffusion", "sphflow.density_diffusion", DensityDiffusion, "physics.density_diffusion",
-         slot="diffusion", optional=True, loop={"diffusion_pair": "pair"}),
-    Term("shifting", "sphflow.shifting", Shifting, "physics.shifting", slot="shifting", optional=True,
+         slot="diffusion", loop={"diffusion_pair": "pair"}),
+    Term("shifting", "sphflow.shifting", Shifting, "physics.shifting", slot="shifting",
          loop={"shifting_pair": "pair", "shifting_coefficient": "coefficient"}),
-    Term("boundary", "sphflow.boundaries", Boundary, "physics.boundaries", slot="wall", many=True, optional=True,
+    Term("boundary", "sphflow.boundaries", Boundary, "physics.boundaries", slot="wall", many=True,
          loop={"wall_pressure": "wall_pressure"}),
-    Term("force", "sphflow.forces", Force, "physics.forces", many=True, optional=True),
+    Term("force", "sphflow.forces", Force, "physics.forces", many=True),
     Term("integrator", "sphflow.integrators", Integrator, "time.integrator", as_class=True),
     Term("scene", "sphflow.scenes", Scene, "scene"),
-    Term("diagnostic", "sphflow.diagnostics", Diagnostic, "output.diagnostics", many=True, optional=True),
+    Term("diagnostic", "sphflow.diagnostics", Diagnostic, "output.diagnostics", many=True),
 )
 BY_KIND = {t.kind: t for t in TERMS}
 
