@@ -453,6 +453,15 @@ def periodic_forces_are_resisted(model: Model, start: Start) -> None:
                          f"the body force has a mean {mean:.3g} m/s^2 along the periodic axis {'xyz'[axis]} and no "
                          f"no-slip wall resists it: the fluid would accelerate forever")
 
+def super_stepping_reaches(model: Model, start: Start) -> None:
+    """An integrator that super-steps the viscous term can take the largest step of the case with
+    its options (dt only falls below it as speeds and forces grow)."""
+    plugin = model.integrator.plugin
+    if getattr(plugin, "lifts_viscous_limit", False):
+        why = plugin.cannot_step(model.integrator.opts, model.largest_step()[1], model.viscous_step())
+        if why:
+            raise refuse(model.case, "time.integrator", why)
+
 
 CHECKS: list[Callable[[Model, Start], None]] = [
     kernel_fits_dimension, kernel_is_wide_enough, required_plugins, viscosity, diagnostics_hooks,
@@ -462,7 +471,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, intervals_land_on_frames,
     forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
-    scene_gives_its_reference, scene_data_available, periodic_forces_are_resisted,
+    scene_gives_its_reference, scene_data_available, periodic_forces_are_resisted, super_stepping_reaches,
 ]
 
 

@@ -100,12 +100,21 @@ class Model:
     def dt_limits(self, vmax: float, gmax: float) -> dict[str, float]:
         t, f = self.case.time, self.case.fluid
         limits = {"acoustic": t.cfl * self.h / (f.c0 + vmax)}
-        if self.viscous is not None and f.nu > 0:
-            number = t.viscous_number or getattr(self.integrator.plugin, "viscous_number", CLASSIC_VISCOUS_NUMBER)
-            limits["viscous"] = number * self.h**2 / f.nu
+        viscous = self.viscous_step()
+        if viscous is not None and not getattr(self.integrator.plugin, "lifts_viscous_limit", False):
+            limits["viscous"] = viscous
         if gmax > 0:
             limits["body force"] = t.force_number * math.sqrt(self.h / gmax)
         return limits
+
+    def viscous_step(self) -> float | None:
+        """viscous_number h^2 / nu (the case's number, else the integrator's), None without a
+        viscous term: a limit of dt, or the forward-Euler step a super-stepping integrator is given."""
+        t, f = self.case.time, self.case.fluid
+        if self.viscous is None or f.nu <= 0:
+            return None
+        number = t.viscous_number or getattr(self.integrator.plugin, "viscous_number", CLASSIC_VISCOUS_NUMBER)
+        return number * self.h**2 / f.nu
 
     def largest_step(self) -> tuple[str, float]:
         """The binding limit and the largest dt the run can take (speeds and forces only lower it)."""

@@ -486,6 +486,15 @@ class Integrator(Protocol):
     scheme) returns it from ``state()`` as named arrays with one row per particle; sphflow stores
     them in checkpoints (``load_state`` on resume) and reorders them with the particles through
     ``permute(order)`` after every re-sort. A stateless integrator returns ``{}``.
+
+    Optional, for super time stepping (an integrator stable far beyond the explicit viscous
+    limit): ``lifts_viscous_limit = True`` makes sphflow leave the viscous limit out of dt (the
+    acoustic and body-force limits set it) and call ``bind_viscous(viscous_part, dt_euler)`` once
+    before the first step: ``viscous_part()`` returns the viscous part of the dv/dt of the last
+    ``rhs`` call (fluid rows, overwritten by the next call), ``dt_euler`` is ``viscous_number h^2
+    / nu`` read as the forward-Euler-stable viscous step (None when the case has no viscous term).
+    Such an integrator also gives ``cannot_step(opts, dt, dt_euler) -> str | None`` (a classmethod):
+    why a step of dt is beyond what its options allow, which validate and run refuse (exit 2).
     """
 
     name: ClassVar[str]

@@ -90,6 +90,8 @@ class Simulation:
         stop_if_asked(should_stop, "after loading the pair loop")
         log.info("the scene's reference and the start energies")
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
+        if getattr(self.integrator, "lifts_viscous_limit", False):
+            self.integrator.bind_viscous(lambda: self.rhs_fn.acc_viscous, model.viscous_step())
         self.shifter = Shifter(self.rhs_fn, model.shifting, model.dx) if model.shifting is not None else None
         self.shifted = 0.0  # E_k + E_el + E_pot the shifts changed since the run (or its resumption) began
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)

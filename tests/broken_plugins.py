@@ -184,6 +184,7 @@ NEGATIVE_LOBE = Kernel(name="negative_lobe", support=2.0, w=_wn, dw=_dwn, d2w=_d
 
 from sphflow.plugin import Boundary  # noqa: E402
 from sphflow_std.boundaries import dummy_wall  # noqa: E402
+from sphflow_std.integrators.kdk_rkl2 import KdkRkl2  # noqa: E402
 from sphflow_std.integrators.kick_drift_kick import KickDriftKick  # noqa: E402
 from sphflow_std.integrators.rk4 import RK4  # noqa: E402
 
@@ -292,3 +293,11 @@ MALFORMED_ENTRY_POINTS = ("lost = broken_plugins:SIGN_FLIP\n"
                           "also_lost = broken_plugins:ASYMMETRIC\n"
                           "[sphflow.kernels]\n"
                           "kept = broken_plugins:WRONG_DIMENSION\n")
+
+
+class RklTwoStages(KdkRkl2):
+    """Super time stepping held at 2 RKL2 stages whatever the step: unstable far beyond the
+    viscous limit (the stiff-stability check must fail it)."""
+
+    def stage_count(self, tau):
+        return 2

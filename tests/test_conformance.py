@@ -55,8 +55,9 @@ def test_each_plugin_is_checked_with_its_defaults_and_the_option_sets_it_declare
 @pytest.mark.parametrize("name,options", option_sets("integrator"))
 def test_every_installed_integrator_conforms(name, options):
     checks = testing.check_integrator(name, options=options)
+    lifts = {"stiff stability"} if getattr(registry.get("integrator", name), "lifts_viscous_limit", False) else set()
     assert {c.name for c in checks if c.status == "pass"} == {
-        "observed order", "same arrays", "right-hand sides per step", "permute", "restart"}
+        "observed order", "same arrays", "right-hand sides per step", "permute", "restart"} | lifts
 
 
 @pytest.mark.parametrize("name,options", option_sets("boundary"))
@@ -111,6 +112,7 @@ def test_the_kit_names_no_concrete_plugin():
     ("KdkForgetsPermute", {"permute"}),
     ("KdkRestartsCold", {"restart"}),
     ("KdkUnderstated", {"right-hand sides per step"}),
+    ("RklTwoStages", {"stiff stability"}),
 ])
 def test_broken_integrators_fail_naming_the_property(integrator, broken):
     msg = failure(testing.check_integrator, f"broken_plugins:{integrator}")

@@ -61,6 +61,8 @@ REFUSALS = [
     ("no reference for these options NEW", WAVE, ("fluid.nu=1.0",), "the wave may be overdamped"),
     ("no Ghia table at this Re MOVED", CAVITY, ("fluid.nu=0.0025",) + SMALL, "no Ghia et al. table at Re = 400"),
     ("force along a periodic axis MOVED", TG, (GRAVITY_X,) + SMALL, "accelerate forever"),
+    ("super time stepping cannot reach the step", STRETCH,
+     ("discretization.resolution=160", "time.integrator={name: kdk_rkl2, max_stages: 3}"), "raise max_stages to at least 4"),
 ]
 
 

@@ -29,6 +29,13 @@ given (it must pass those same arrays back) and returns buffers the next call ov
 ``restart``
     A fresh integrator that ``load_state``\\ s a copy of ``state()`` taken after 20 steps continues
     bit-identically to the run that was not interrupted (what resuming from a checkpoint needs).
+``stiff stability`` (integrators declaring ``lifts_viscous_limit`` only)
+    The damping -gamma v is the viscous part (``viscous_part()`` is it; ``dt_euler`` = 2 /
+    max gamma, forward Euler's exact limit): with gamma in [200, 400] and dt = 20 dt_euler
+    (forward Euler, RK4 and kick-drift-kick all diverge there) the state stays finite and within
+    twice its initial size over 50 steps. Measured: kdk_rkl2 0.833 of the initial; rk4 1e+249,
+    kick_drift_kick 4e+89, and kdk_rkl2 held at 2 RKL2 stages 4e+143, all failing.
+    Such an integrator also runs the other checks with that damping as its viscous part.
 """
 from __future__ import annotations
 
@@ -44,6 +51,7 @@ ORDER_SLACK = 0.2
 N, DIM = 8, 2
 FORCE, OMEGA = 0.3, 1.3
 COUNT_STEPS = 200
+STIFF_DAMPING, STIFF_DT_OVER_EULER, STIFF_STEPS, STIFF_GROWTH = (200.0, 400.0), 20.0, 50, 2.0
 SPLIT = 20  # steps before the permutation or the restart, and after it
 ROUNDOFF = 1e-12
 
@@ -51,10 +59,10 @@ ROUNDOFF = 1e-12
 class Oscillators:
     """The problem: constants per particle and axis, its exact solution and its right-hand side."""
 
-    def __init__(self, seed: int = 7):
+    def __init__(self, seed: int = 7, damping: tuple[float, float] = (0.1, 0.5)):
         rng = np.random.default_rng(seed)
         self.w = rng.uniform(1.0, 2.0, (N, DIM))
-        self.gamma = rng.uniform(0.1, 0.5, (N, DIM))
+        self.gamma = rng.uniform(*damping, (N, DIM))
         self.k = rng.uniform(0.5, 1.5, N)
         self.x0, self.v0 = rng.uniform(-1.0, 1.0, (N, DIM)), rng.uniform(-1.0, 1.0, (N, DIM))
         self.rho0 = rng.uniform(0.8, 1.2, N)
@@ -69,26 +77,33 @@ class Oscillators:
     def exact(self, t: float):
         w2, g = self.w**2, self.gamma
         amp = FORCE / (w2 - OMEGA**2 + 1j * g * OMEGA)  # x_p = Re(amp e^{i Omega t})
-        wd = np.sqrt(w2 - 0.25 * g * g)
+        wd = np.sqrt((w2 - 0.25 * g * g).astype(complex))  # imaginary where overdamped
         c1 = self.x0 - amp.real
         c2 = (self.v0 - (1j * OMEGA * amp).real + 0.5 * g * c1) / wd
         decay, cos, sin = np.exp(-0.5 * g * t), np.cos(wd * t), np.sin(wd * t)
         forced = amp * np.exp(1j * OMEGA * t)
-        x = decay * (c1 * cos + c2 * sin) + forced.real
-        v = decay * ((wd * c2 - 0.5 * g * c1) * cos - (wd * c1 + 0.5 * g * c2) * sin) + (1j * OMEGA * forced).real
+        x = (decay * (c1 * cos + c2 * sin)).real + forced.real
+        v = (decay * ((wd * c2 - 0.5 * g * c1) * cos - (wd * c1 + 0.5 * g * c2) * sin)).real + (1j * OMEGA * forced).real
         return x, v, 1.0 + (self.rho0 - 1.0) * np.exp(-self.k * t)
+
+    @property
+    def euler_step(self) -> float:
+        """Forward Euler's stable step on the damping -gamma v alone."""
+        return 2.0 / float(self.gamma.max())
 
     def rhs_for(self, x, v, rho):
         """The callable for a run on the arrays (x, v, rho): it counts its calls and notes any
-        call that passes other arrays than these."""
-        acc, drho = np.zeros_like(x), np.zeros_like(rho)
-        log = {"calls": 0, "foreign": 0}
+        call that passes other arrays than these; ``log["viscous"]`` holds the damping part of
+        the last call's dv/dt."""
+        acc, drho, damping = np.zeros_like(x), np.zeros_like(rho), np.zeros_like(x)
+        log = {"calls": 0, "foreign": 0, "viscous": damping}
 
         def rhs(t, xs, vs, rhos):
             log["calls"] += 1
             log["foreign"] += not (xs is x and vs is v and rhos is rho)
             np.multiply(-self.w**2, x, out=acc)
-            acc[:] -= self.gamma * v
+            np.multiply(-self.gamma, v, out=damping)
+            acc[:] += damping
             acc[:] += FORCE * math.cos(OMEGA * t)
             np.multiply(-self.k, rho - 1.0, out=drho)
             return acc, drho
@@ -102,6 +117,8 @@ def _run(cls, opts, problem: Oscillators, steps: int, dt: float, state=None, t: 
     x, v, rho = (np.array(a, copy=True) for a in (state or problem.initial()))
     integ = integrator or cls(N, DIM, opts)
     rhs, log = problem.rhs_for(x, v, rho)
+    if getattr(cls, "lifts_viscous_limit", False):
+        integ.bind_viscous(lambda: log["viscous"], problem.euler_step)
     for _ in range(steps):
         integ.step(t, dt, x, v, rho, rhs)
         t += dt
@@ -173,11 +190,32 @@ def _restart(label, cls, opts) -> Check:
                  + ("bit-identically" if same else f"with a difference of {diff:.1e} (must be bit-identical)"))
 
 
+def _stiff(label, cls, opts) -> Check:
+    problem = Oscillators(damping=STIFF_DAMPING)
+    dt = STIFF_DT_OVER_EULER * problem.euler_step
+    x, v, rho = problem.initial()
+    integ = cls(N, DIM, opts)
+    size0, largest = max(np.abs(x).max(), np.abs(v).max()), 0.0
+    for k in range(STIFF_STEPS):
+        x, v, rho, integ, _, _ = _run(cls, opts, problem, 1, dt, state=(x, v, rho), t=k * dt, integrator=integ)
+        size = max(np.abs(x).max(), np.abs(v).max())
+        largest = size if not np.isfinite(size) else max(largest, size)
+    growth = largest / size0
+    ok = bool(np.isfinite(growth) and growth <= STIFF_GROWTH)
+    return Check(label, "integrator", "stiff stability", None, verdict(ok),
+                 f"damping {STIFF_DAMPING[0]:g}-{STIFF_DAMPING[1]:g} at dt = {STIFF_DT_OVER_EULER:g} x the forward-Euler "
+                 f"limit, {STIFF_STEPS} steps: largest |x|, |v| {growth:.3g} of the initial (at most {STIFF_GROWTH:g})",
+                 growth)
+
+
 def integrator_checks(integrator, *, options=None, target: str | None = None) -> list[Check]:
     """Every check of an integrator (a registered name, a "module:attribute" target or the class)
     with ``options`` (a mapping or its options model; default its defaults)."""
     cls, _, label = resolve("integrator", integrator, target)
-    missing = [m for m in ("stages", "order", "options", "step", "state", "load_state", "permute") if not hasattr(cls, m)]
+    lifts = getattr(cls, "lifts_viscous_limit", False)
+    members = ("stages", "order", "options", "step", "state", "load_state", "permute") + (
+        ("bind_viscous", "cannot_step") if lifts else ())
+    missing = [m for m in members if not hasattr(cls, m)]
     if missing:
         return [Check(label, "integrator", "plugin object", None, "fail", f"no {', '.join(missing)}")]
     try:
@@ -189,7 +227,8 @@ def integrator_checks(integrator, *, options=None, target: str | None = None) ->
     for names, run in ((["observed order", "same arrays"], lambda: _order(label, cls, opts)),
                        (["right-hand sides per step"], lambda: _stages(label, cls, opts)),
                        (["permute"], lambda: _permute(label, cls, opts)),
-                       (["restart"], lambda: _restart(label, cls, opts))):
+                       (["restart"], lambda: _restart(label, cls, opts))) + (
+                          ((["stiff stability"], lambda: _stiff(label, cls, opts)),) if lifts else ()):
         try:
             result = run()
         except Exception as exc:  # an integrator that raises fails the properties it was asked for

@@ -49,10 +49,16 @@ class KickDriftKick:
         self.acc[:] = self.acc[order]
         self.drho[:] = self.drho[order]
 
-    def step(self, t, dt, x, v, rho, rhs):
+    def start_slopes(self, t, x, v, rho, rhs):
+        """The slopes of the state at the start of a step in ``acc``, ``drho``: those the last
+        step ended with, or one fresh right-hand side."""
         if not self.valid[0]:
             acc, drho = rhs(t, x, v, rho)
             self.acc[:], self.drho[:] = acc, drho
+            self.valid[0] = 1
+
+    def step(self, t, dt, x, v, rho, rhs):
+        self.start_slopes(t, x, v, rho, rhs)
         half = 0.5 * dt
         np.multiply(self.acc, half, out=self.v_half)
         self.v_half += v
