@@ -105,12 +105,14 @@ def test_resume_refuses_another_case(tmp_path, monkeypatch):
     assert res.returncode == 2 and "another case" in res.stderr and "Traceback" not in res.stderr
 
 
-def test_a_stateful_integrator_resumes_bit_for_bit_from_a_sparser_checkpoint(tmp_path, monkeypatch):
-    """kick_drift_kick carries its last slopes from step to step: they travel in the checkpoint,
-    so a run killed mid-way and resumed from a checkpoint taken every third frame ends with the
-    uninterrupted dataset to the last bit (frames after the checkpoint are written again)."""
+@pytest.mark.parametrize("integrator", ["kick_drift_kick", "kdk_rkl2"])
+def test_a_stateful_integrator_resumes_bit_for_bit_from_a_sparser_checkpoint(tmp_path, monkeypatch, integrator):
+    """kick_drift_kick carries its last slopes from step to step (kdk_rkl2 those and its balance
+    force): they travel in the checkpoint, so a run killed mid-way and resumed from a checkpoint
+    taken every third frame ends with the uninterrupted dataset to the last bit (frames after the
+    checkpoint are written again)."""
     monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
-    full, cut = killed_and_resumed(tmp_path, "--set", "time.integrator=kick_drift_kick",
+    full, cut = killed_and_resumed(tmp_path, "--set", f"time.integrator={integrator}",
                                    "--set", "output.checkpoint_every=0.03")
     with xr.open_dataset(full) as a, xr.open_dataset(cut) as b:
         assert b.attrs["status"] == "completed" and a.sizes["time"] == b.sizes["time"] == 31
