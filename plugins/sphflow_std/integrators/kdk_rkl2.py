@@ -49,6 +49,11 @@ dt_FE is ``viscous_number h^2 / nu`` with this integrator's viscous_number (or t
 ``time.viscous_number``) read as the forward-Euler limit: 0.0898 = 0.125 x 2 / 2.785, RK4's classic
 number moved from RK4's reach along the negative real axis (2.785) to Euler's (2), the same margin.
 
+time.cfl bounds the whole step, dt <= cfl h/(c0 + max|u|), and each hyperbolic half is dt/2: at
+``time.cfl: 1.0`` each half runs at kick-drift-kick's own 0.5. On the stretching square at
+L/dx = 80 that gave E_k(1)/E_k0 0.141822 against RK4's 0.141817 (+5e-6; +6e-7 at cfl 0.5) with
+4,802 right-hand sides against 6,101 (docs/numerics.md).
+
 Options: ``max_stages`` caps s; a case whose largest step needs more stages is refused (exit 2)
 by ``sphflow validate``/``run`` (sphflow.checks.super_stepping_reaches).
 """
