@@ -3,8 +3,8 @@
 # kick-drift-kick on the pressure, continuity and forces at the acoustic limit, the viscous term by
 # RKL2 super time stepping (5 stages a step here) instead of dt <= 0.125 h^2/nu. Against the
 # independent continuum solution (docs/continuum.md) E_k is 21.09% low at t A0 = 1
-# (E_k(1)/E_k0 = 0.145569; RK4 at its viscous limit: 0.1456, -21.1%, docs/validation.md table 1),
-# with 10,436 right-hand sides in 1,300 steps against RK4's 23,251 (docs/numerics.md).
+# (E_k(1)/E_k0 = 0.145569; RK4 at its viscous limit, the same day: 0.145558, -21.094%), with
+# 10,436 right-hand sides in 1,300 steps against RK4's 23,301 in 5,800 (768 s of CPU; docs/numerics.md).
 # measured: kinetic_energy_error -2.109e-01 at t=1 (continuum solution, docs/continuum.md)
 # command: sphflow run cases/stretch_rkl2.yaml --out runs && python tests/test_case_headers.py cases/stretch_rkl2.yaml runs/stretch_rkl2.nc
 # (1,313 s wall, 345 s of CPU, one numba thread, load average 3-8 on 2 cores, 2026-12-21)
