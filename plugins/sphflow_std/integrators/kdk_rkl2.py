@@ -145,7 +145,7 @@ class KdkRkl2:
 
     def bind_viscous(self, viscous_part, dt_euler: float | None) -> None:
         """``viscous_part()``: the viscous acceleration of the last rhs call; ``dt_euler``: the
-        forward-Euler viscous limit (None: no viscous term, the step is kick-drift-kick's)."""
+        forward-Euler viscous limit (None: no viscous term, the step is two kick-drift-kick halves)."""
         self.viscous_part, self.dt_euler = viscous_part, dt_euler
 
     def state(self):
@@ -163,11 +163,12 @@ class KdkRkl2:
         self.balance[:] = self.balance[order]
 
     def step(self, t, dt, x, v, rho, rhs):
-        if self.dt_euler is None:
-            self.hyperbolic.step(t, dt, x, v, rho, rhs)
+        half = 0.5 * dt
+        if self.dt_euler is None:  # no viscous term: the two halves alone, so time.cfl means the same
+            self.hyperbolic.step(t, half, x, v, rho, rhs)
+            self.hyperbolic.step(t + half, half, x, v, rho, rhs)
             return
         hyperbolic = self._hyperbolic_of(rhs)
-        half = 0.5 * dt
         kdk = self.hyperbolic
         kdk.start_slopes(t, x, v, rho, hyperbolic)
         self.balance += kdk.acc  # c = the hyperbolic acceleration at the start of the step
