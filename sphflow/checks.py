@@ -463,6 +463,20 @@ def super_stepping_reaches(model: Model, start: Start) -> None:
             raise refuse(model.case, "time.integrator", why)
 
 
+def step_integrals_on_the_trajectory(model: Model, start: Start) -> None:
+    """A diagnostic integrating the budget's rates over every step (``step_integrals``) samples
+    each right-hand side as a point of the trajectory; a super-stepping integrator's viscous
+    stages are not (RKL2's intermediate states only build its stability polynomial), so its
+    integrals would be wrong by an amount nothing reports."""
+    if getattr(model.integrator.plugin, "lifts_viscous_limit", False):
+        for i, d in enumerate(model.diagnostics):
+            if getattr(d.plugin, "step_integrals", False):
+                raise refuse(model.case, f"output.diagnostics.{i}",
+                             f"'{d.name}' integrates the energy budget's rates at every right-hand side, and "
+                             f"'{model.integrator.name}' evaluates some off the trajectory (its super-stepped "
+                             "viscous stages): use rk4 or kick_drift_kick for an energy budget")
+
+
 CHECKS: list[Callable[[Model, Start], None]] = [
     kernel_fits_dimension, kernel_is_wide_enough, required_plugins, viscosity, diagnostics_hooks,
     diagnostics_accept_the_case,
@@ -472,6 +486,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
     scene_gives_its_reference, scene_data_available, periodic_forces_are_resisted, super_stepping_reaches,
+    step_integrals_on_the_trajectory,
 ]
 
 

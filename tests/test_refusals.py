@@ -63,6 +63,8 @@ REFUSALS = [
     ("force along a periodic axis MOVED", TG, (GRAVITY_X,) + SMALL, "accelerate forever"),
     ("super time stepping cannot reach the step", STRETCH,
      ("discretization.resolution=160", "time.integrator={name: kdk_rkl2, max_stages: 3}"), "raise max_stages to at least 4"),
+    ("step integrals with a super-stepping integrator", CAVITY, SMALL + ("time.integrator=kdk_rkl2",),
+     "evaluates some off the trajectory"),
 ]
 
 
