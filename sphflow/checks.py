@@ -224,8 +224,9 @@ def _physical_memory() -> int | None:
 def _min_resolution(model: Model, ratio: float) -> int | None:
     """The smallest resolution whose particles pass MIN_KERNEL_SUM (None beyond 1e5 particles or 1000)."""
     kernel = model.kernel.plugin
+    layers = {"wall_layers": math.ceil(kernel.support * ratio - 1e-9)} if hasattr(model.scene, "wall_layers") else {}
     for res in range(1, 1001):
-        n = int(model.scene.n_particles(model.case.scene.opts, res))
+        n = int(model.scene.n_particles(model.case.scene.opts, res, **layers))
         if n > 100_000:
             return None
         if best_kernel_sum(kernel, model.dim, ratio, n) >= MIN_KERNEL_SUM:

@@ -67,7 +67,7 @@ class Model:
     @property
     def wall_layers(self) -> int:
         """Layers of wall particles a wall needs: as many as the kernel support reaches."""
-        return math.ceil(self.kernel.plugin.support * self.h / self.dx - 1e-9)
+        return layers_for(self.kernel.plugin.support, self.h, self.dx)
 
     @property
     def scene_context(self) -> SceneContext:
@@ -164,8 +164,15 @@ class Model:
         return 4.0 * 1.2 * self.n_particles * self.neighbours_per_particle()
 
 
-def _scene_numbers(scene, case: Case) -> tuple[int, float, int]:
-    """(dim, dx, n_particles) from the scene plugin; its own failures become a CaseError."""
+def layers_for(support: float, h: float, dx: float) -> int:
+    """Layers of wall particles that fill a kernel support of ``support`` h beyond a wall."""
+    return math.ceil(support * h / dx - 1e-9)
+
+
+def _scene_numbers(scene, case: Case, kernel: Chosen) -> tuple[int, float, int]:
+    """(dim, dx, n_particles) from the scene plugin; its own failures become a CaseError. A scene
+    that builds as many wall layers as the kernel needs (it has a ``wall_layers`` hook) counts
+    with that number, ``wall_layers=``, the one its build gets as ``ctx.wall_layers``."""
     opts, res, name = case.scene.opts, case.discretization.resolution, case.scene.name
     try:
         dim = int(scene.dim(opts))
@@ -180,8 +187,11 @@ def _scene_numbers(scene, case: Case) -> tuple[int, float, int]:
         raise refuse(case, "discretization.resolution",
                       f"{res}^{dim} particles, a reference {shape} of them, exceed the 2^31 a run can index; "
                       f"at most {most}")
+    layers = {}
+    if hasattr(scene, "wall_layers"):
+        layers["wall_layers"] = layers_for(kernel.plugin.support, h_over_dx(case, kernel.plugin, scene, dx) * dx, dx)
     try:
-        n = int(scene.n_particles(opts, res))
+        n = int(scene.n_particles(opts, res, **layers))
     except Exception as exc:
         raise refuse(case, "scene", f"'{name}' cannot count its particles at discretization.resolution = {res} "
                                      f"({exc.__class__.__name__}: {exc})") from None
@@ -217,7 +227,7 @@ def _pressure_and_continuity(case: Case) -> tuple[Chosen, Chosen]:
 def compose(case: Case) -> Model:
     scene = registry.get("scene", case.scene.name)
     kernel = _chosen("kernel", case.discretization.kernel)
-    dim, dx, n_particles = _scene_numbers(scene, case)
+    dim, dx, n_particles = _scene_numbers(scene, case, kernel)
     diagnostics = [_chosen("diagnostic", d) for d in case.output.diagnostics]
     viscous = None
     if case.physics.viscous is not None and case.fluid.nu > 0:

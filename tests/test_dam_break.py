@@ -52,7 +52,7 @@ def test_the_scene_builds_a_hydrostatic_column_against_walls_on_three_sides():
     assert wall[:, 1].min() == pytest.approx(-3.5 * dx) and wall[:, 1].max() == pytest.approx(4 * L - dx / 2)
     assert wall[:, 0].min() == pytest.approx(-3.5 * dx) and wall[:, 0].max() == pytest.approx(4 * L + 3.5 * dx)
     assert not np.any((wall[:, 0] > 0) & (wall[:, 0] < 4 * L) & (wall[:, 1] > 0)), "no wall inside the tank"
-    assert len(state.x) + len(wall) == SCENE.n_particles(SCENE.options(), 10)
+    assert len(state.x) + len(wall) == SCENE.n_particles(SCENE.options(), 10, wall_layers=4)
 
 
 def test_a_lone_droplet_ahead_on_the_floor_does_not_count():
@@ -141,3 +141,22 @@ def test_a_front_on_a_scene_without_a_floor_is_refused(tmp_path):
     res = sphflow("validate", "cases/hydrostatic_tank.yaml", "--set", "output.diagnostics=[surge_front]")
     assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
     assert "'surge_front' needs the scene's dam_geometry" in res.stderr
+
+
+@pytest.mark.parametrize("case, sets", [
+    ("cases/dam_break.yaml", {"discretization.resolution": 10, "discretization.h_over_dx": 1.6}),  # 5 layers
+    ("cases/dam_break.yaml", {"discretization.resolution": 10, "discretization.kernel": "wendland_c2"}),  # 3
+    ("cases/standing_wave.yaml", {}),  # h/dx 1.6: 5 layers as shipped
+    ("cases/hydrostatic_tank.yaml", {"discretization.resolution": 10, "discretization.h_over_dx": 1.6}),
+])
+def test_the_model_counts_the_wall_layers_the_scene_builds(case, sets):
+    """The count a model carries (memory, sweep plans, the first frame's disk estimate) is the
+    particles the scene builds: scenes counted 4 wall layers while building as many as the
+    kernel needs (ctx.wall_layers), 5 at h/dx = 1.6 with the Gaussian, 3 with Wendland C2."""
+    from sphflow.compose import compose
+    from sphflow.config import load_case
+    from sphflow.particles import Particles
+
+    model = compose(load_case(case, sets))
+    built = Particles.from_sets(model.scene.build(model.case.scene.opts, model.scene_context).sets)
+    assert model.wall_layers != 4 and model.n_particles == built.n

@@ -37,9 +37,9 @@ class Channel:
     def extent(self, opts):
         return (opts.length, opts.L)
 
-    def n_particles(self, opts, resolution):
+    def n_particles(self, opts, resolution, wall_layers):
         nx = round(opts.length / self.spacing(opts, resolution))
-        return nx * (resolution + 2 * (opts.wall_layers or 4))
+        return nx * (resolution + 2 * (opts.wall_layers or wall_layers))
 
     def wall_layers(self, opts):
         return opts.wall_layers

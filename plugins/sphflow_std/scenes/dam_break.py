@@ -77,11 +77,11 @@ class DamBreak:
         L, height, length, top = _sizes(opts)
         return (length, top)
 
-    def n_particles(self, opts, resolution):
+    def n_particles(self, opts, resolution, wall_layers):
         L, height, length, top = _sizes(opts)
         dx = self.spacing(opts, resolution)
         nx, ny, nl, nt = resolution, round(height / dx), round(length / dx), round(top / dx)
-        layers = opts.wall_layers or 4
+        layers = opts.wall_layers or wall_layers
         return nx * ny + (nl + 2 * layers) * layers + 2 * layers * nt
 
     def wall_sets(self, opts):

@@ -40,10 +40,10 @@ class HydrostaticTank:
     def extent(self, opts):
         return (opts.W, opts.H)
 
-    def n_particles(self, opts, resolution):
+    def n_particles(self, opts, resolution, wall_layers):
         dx = self.spacing(opts, resolution)
         nx, ny = round(opts.W / dx), resolution
-        layers = opts.wall_layers or 4
+        layers = opts.wall_layers or wall_layers
         return nx * ny + (nx + 2 * layers) * layers + 2 * layers * (ny + layers)
 
     def wall_sets(self, opts):

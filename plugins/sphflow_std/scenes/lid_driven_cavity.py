@@ -37,8 +37,8 @@ class LidDrivenCavity:
     def extent(self, opts):
         return (opts.L, opts.L)
 
-    def n_particles(self, opts, resolution):
-        return (resolution + 2 * (opts.wall_layers or 4)) ** 2
+    def n_particles(self, opts, resolution, wall_layers):
+        return (resolution + 2 * (opts.wall_layers or wall_layers)) ** 2
 
     def wall_sets(self, opts):
         return ("wall", "lid")

@@ -53,9 +53,9 @@ class StandingWave:
         whole(opts.depth, dx, "the depth")
         return dx
 
-    def n_particles(self, opts, resolution):
+    def n_particles(self, opts, resolution, wall_layers):
         dx = self.spacing(opts, resolution)
-        return resolution * (round(opts.depth / dx) + (opts.wall_layers or 4))
+        return resolution * (round(opts.depth / dx) + (opts.wall_layers or wall_layers))
 
     def wall_sets(self, opts):
         return ("bottom",)
