@@ -429,6 +429,32 @@ def scene_data_available(model: Model, start: Start) -> None:
                 raise refuse(case, "output.diagnostics", f"'{d.name}' needs the scene's {name}: {exc}") from None
 
 
+def sampled_points_inside_the_domain(model: Model, start: Start) -> None:
+    """A diagnostic that samples the fluid at fixed points (``points(opts)``, a pressure probe)
+    must sample inside the domain of a scene with walls: within the box its initial particles
+    fill (their lattice cells), and not inside a wall, i.e. not inside a wall particle's lattice
+    cell (every coordinate within dx/2 of its centre; a wall surface is the edge of the first
+    layer's cells, so a point on the surface is accepted). Without walls the fluid may move
+    anywhere, and nothing is refused."""
+    samplers = [(i, d) for i, d in enumerate(model.diagnostics) if hasattr(d.plugin, "points")]
+    if not samplers or not model.wall_sets:
+        return
+    walls = np.vstack([np.asarray(w.x, dtype=float) for w in start.scene.walls.values()])
+    every = np.vstack([np.asarray(start.scene.x, dtype=float), walls])
+    lo, hi = every.min(axis=0) - 0.5 * model.dx, every.max(axis=0) + 0.5 * model.dx
+    for i, d in samplers:
+        for point in np.asarray(d.plugin.points(d.opts), dtype=float):
+            where, shown = f"output.diagnostics.{i}", tuple(float(c) for c in point)
+            if np.any(point < lo) or np.any(point > hi):
+                box = " x ".join(f"[{a:g}, {b:g}]" for a, b in zip(lo, hi))
+                raise refuse(model.case, where, f"'{d.name}' samples {shown} m, outside the domain {box} m")
+            nearest = float(np.abs(walls - point).max(axis=1).min())  # in the max norm: the cell
+            if nearest < 0.5 * model.dx * (1.0 - 1e-9):
+                raise refuse(model.case, where, f"'{d.name}' samples {shown} m, inside a wall (in the lattice cell of "
+                                                f"a wall particle, {nearest / model.dx:.3g} dx from its centre along "
+                                                f"each axis at most)")
+
+
 def pushed_axes(forces, period: np.ndarray, x: np.ndarray) -> dict[int, float]:
     """The periodic axes along which the body forces ((plugin, parameters) pairs) have a net mean
     over the fluid positions ``x``, with that mean."""
@@ -463,7 +489,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, intervals_land_on_frames,
     forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
-    scene_gives_its_reference, scene_data_available, periodic_forces_are_resisted,
+    scene_gives_its_reference, scene_data_available, sampled_points_inside_the_domain, periodic_forces_are_resisted,
 ]
 
 

@@ -21,6 +21,7 @@ STRETCH, CUBE, TG, CAVITY = "cases/stretch.yaml", "cases/stretch_cube.yaml", "ca
 TANK, POISEUILLE, WAVE = "cases/hydrostatic_tank.yaml", "cases/poiseuille.yaml", "cases/standing_wave.yaml"
 SMALL = ("discretization.resolution=20",)
 GRAVITY_X = "physics.forces=[{name: gravity, g: [1.0, 0.0]}]"
+PROBE = "output.diagnostics=[{{name: pressure_probe, points: {}}}]"
 
 # (id, case, --set overrides, words of the message); ids ending in MOVED or NEW are described above
 REFUSALS = [
@@ -61,6 +62,11 @@ REFUSALS = [
     ("no reference for these options NEW", WAVE, ("fluid.nu=1.0",), "the wave may be overdamped"),
     ("no Ghia table at this Re MOVED", CAVITY, ("fluid.nu=0.0025",) + SMALL, "no Ghia et al. table at Re = 400"),
     ("force along a periodic axis MOVED", TG, (GRAVITY_X,) + SMALL, "accelerate forever"),
+    # the tank: 2 m by 1 m of water, dx = 0.05 m at resolution 20 (the floor's first layer 0.025 m below it)
+    ("pressure probe outside the domain NEW", TANK, (PROBE.format("[[1.0, 3.0]]"),) + SMALL, "outside the domain"),
+    ("pressure probe inside a wall NEW", TANK, (PROBE.format("[[1.01, -0.03]]"),) + SMALL, "inside a wall"),
+    ("surge front on a scene without a floor", STRETCH, ("output.diagnostics=[surge_front]",) + SMALL,
+     "'surge_front' needs the scene's dam_geometry"),
 ]
 
 

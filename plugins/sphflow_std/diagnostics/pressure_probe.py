@@ -11,6 +11,8 @@ So a probe on a wall surface reads what the wall handler would give a wall parti
 probe inside the fluid the kernel average of its neighbours' pressures. Frames hold no wall
 particles, so walls do not enter the sum (as they do not in the wall handler's). A probe with no
 fluid within 2h reads 0 (dry: the gauge pressure of the empty space above a free surface).
+In a scene with walls a point outside the box of its particles, or inside a wall, is refused
+before the run (``sphflow.checks.sampled_points_inside_the_domain``).
 """
 import numpy as np
 from pydantic import Field, field_validator
@@ -50,6 +52,10 @@ def probe_pressure(point, x, p, rho, g, h) -> float:
 class PressureProbe:
     name = "pressure_probe"
     options = ProbeOptions
+
+    def points(self, opts):
+        """The fixed points it samples, which sphflow's checks keep inside the domain."""
+        return opts.points
 
     def variables(self, dim, opts):
         if len(opts.points[0]) != dim:  # refused before the run by sphflow's checks
