@@ -13,8 +13,11 @@ re-extrapolated from the fluid at every right-hand side, so this only fixes thei
 
 The experiments' dimensionless front Z = x_front / L against T = t sqrt(2 g / L) is in
 ``data/dam_break_front.csv`` (with its source), read by :func:`front_reference`;
-``dam_geometry`` hands the ``surge_front``, ``column_height`` and ``particles_outside``
-diagnostics the tank they measure in.
+``dam_geometry`` hands the ``surge_front``, ``column_height``, ``particles_outside`` and
+``impact_probe`` diagnostics the tank they measure in. With a column H high and 2H wide in a
+tank about 5.366H long (``cases/dam_break_impact.yaml``) it is the impact case of Buchner (2002)
+and Colagrossi & Landrini (2003), whose measured wall pressure ``impact_reference`` reads from
+``data/dam_break_buchner_p1.csv``.
 """
 import csv
 from functools import lru_cache
@@ -28,6 +31,7 @@ from sphflow.plugin import InitialState, Options, SetState
 from .lattice import block, walls_around, whole
 
 FRONT_DATA = "dam_break_front.csv"
+IMPACT_DATA = "dam_break_buchner_p1.csv"
 
 
 class DamBreakOptions(Options):
@@ -45,15 +49,28 @@ def _sizes(opts):
     return opts.L, height, opts.tank_length or 4.0 * opts.L, opts.tank_height or 2.0 * height
 
 
+def _rows(name: str) -> csv.DictReader:
+    """The rows of a CSV of data/, its '#' header lines (the source) skipped."""
+    text = resources.files("sphflow_std.scenes").joinpath("data", name).read_text()
+    return csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+
+
 @lru_cache(maxsize=1)
 def front_reference() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The experimental fronts of data/dam_break_front.csv: {series: (T, Z)}, T ascending."""
-    text = resources.files("sphflow_std.scenes").joinpath("data", FRONT_DATA).read_text()
-    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    rows = _rows(FRONT_DATA)
     series: dict[str, list[tuple[float, float]]] = {}
     for row in rows:
         series.setdefault(row["series"], []).append((float(row["T"]), float(row["Z"])))
     return {name: tuple(np.array(col) for col in zip(*sorted(points))) for name, points in series.items()}
+
+
+@lru_cache(maxsize=1)
+def impact_reference() -> tuple[np.ndarray, np.ndarray]:
+    """Buchner's measured record at sensor P1 (data/dam_break_buchner_p1.csv): (T, p / (rho g H)),
+    T = t sqrt(g / H), in the order of the source (its T ascends)."""
+    rows = [(float(row["T"]), float(row["p"])) for row in _rows(IMPACT_DATA)]
+    return tuple(np.array(col) for col in zip(*rows))
 
 
 class DamBreak:
@@ -114,6 +131,9 @@ class DamBreak:
 
     def front_reference(self, opts, ctx):
         return front_reference()
+
+    def impact_reference(self, opts, ctx):
+        return impact_reference()
 
     def reference(self, opts, ctx):
         L, height, length, top = _sizes(opts)
