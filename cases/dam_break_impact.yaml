@@ -23,7 +23,7 @@
 # measured: particles_outside 2 at t=1.97847747 (zero expected)
 # command: sphflow run cases/dam_break_impact.yaml --out runs && python tests/test_case_headers.py cases/dam_break_impact.yaml runs/dam_break_impact.nc
 # command: python docs/validation/dam_break_impact.py runs/dam_break_impact.nc   # the figures against Buchner's
-# (223 s wall, 80 s of CPU, one numba thread, load average 6-7 on 2 cores, 2026-12-20)
+# (475 s wall, 108 s of CPU, one numba thread, load average 7-8 on 2 cores, 2026-12-20; 223 s and 80 s at 6-7)
 name: dam_break_impact
 scene:
   name: dam_break
@@ -56,5 +56,4 @@ output:
   every: 0.0049461937
   snapshots: true
   snapshot_every: 0.098923874
-  diagnostics: [energy, energy_budget, energy_rates, momentum, wall_force, particles_outside, surge_front,
-                impact_probe]
+  diagnostics: [energy, energy_budget, energy_rates, momentum, wall_force, particles_outside, impact_probe]

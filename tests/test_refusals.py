@@ -65,6 +65,9 @@ REFUSALS = [
     # the tank: 2 m by 1 m of water, dx = 0.05 m at resolution 20 (the floor's first layer 0.025 m below it)
     ("pressure probe outside the domain NEW", TANK, (PROBE.format("[[1.0, 3.0]]"),) + SMALL, "outside the domain"),
     ("pressure probe inside a wall NEW", TANK, (PROBE.format("[[1.01, -0.03]]"),) + SMALL, "inside a wall"),
+    ("surge front on a column the experiments did not measure NEW", "cases/dam_break_impact.yaml",
+     ("output.diagnostics=[surge_front]", "discretization.resolution=40", "output.snapshot_every=null"),
+     "of columns 2L high (n^2 = 2)"),
     ("surge front on a scene without a floor", STRETCH, ("output.diagnostics=[surge_front]",) + SMALL,
      "'surge_front' needs the scene's dam_geometry"),
 ]

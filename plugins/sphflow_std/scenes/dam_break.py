@@ -130,6 +130,10 @@ class DamBreak:
                 "tank_length": length, "tank_height": top}
 
     def front_reference(self, opts, ctx):
+        """The experiments' fronts, measured on columns twice as high as wide (n^2 = 2) only."""
+        L, height, length, top = _sizes(opts)
+        if abs(height / L - 2.0) > 1e-9:
+            raise ValueError(f"the measured fronts are of columns 2L high (n^2 = 2); this one is {height / L:g} L high")
         return front_reference()
 
     def impact_reference(self, opts, ctx):
