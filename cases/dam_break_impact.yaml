@@ -1,7 +1,7 @@
 # The dam-break impact of Buchner (2002, PhD thesis TU Delft) and Colagrossi & Landrini (J. Comput.
 # Phys. 191, 2003): a water column H = 0.6 m high and 2H wide at rest against the left wall of a
 # tank 5.35H long (3.21 m: 5.366H = 3.2196 m is no whole number of spacings at H/dx 20 or 40; the
-# wall stands 9.6 mm nearer, which brings the impact forward by about T = 0.01), end walls 3H high,
+# wall stands 9.6 mm nearer, the impact T = 0.01-0.03 earlier), end walls 3H high,
 # open top; dummy walls (Adami et al. 2012, no-slip) on the floor and both ends. The same scene as
 # cases/dam_break.yaml with other sizes (L = 2H is the column's width). T = t sqrt(g / H) = 8 at
 # t_end; a frame every T = 0.02 (the sensor is read at the frames), snapshots every T = 0.4.

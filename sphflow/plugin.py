@@ -412,7 +412,8 @@ class Scene(Protocol):
     ``wall_sets(opts) -> names`` (the case must then name a wall handler) and may define
     ``wall_layers(opts) -> int | None`` (layers it was asked to build; None for as many as the
     kernel needs, ``ctx.wall_layers``), and then counts its particles with
-    ``n_particles(opts, resolution, wall_layers)``, given the number ``ctx.wall_layers`` will be; a periodic scene defines ``period(opts) -> tuple``
+    ``n_particles(opts, resolution, wall_layers)``, given the number ``ctx.wall_layers`` will be;
+    a periodic scene defines ``period(opts) -> tuple``
     (0 for a non-periodic axis), which the case's periodic handler must match. ``reference`` returns a mapping
     of named exact values (e.g. ``{"dEk_dt_0": ...}``) or ``{}``. A scene whose initial state
     balances a body force may define ``required_forces(opts) -> {force name: options dict}``;
