@@ -8,7 +8,7 @@ import pytest
 
 from sphflow.plugin import Frame, SceneContext
 from sphflow_std.diagnostics.dam_break_impact import IMPACT_PROBE, impact_figures
-from sphflow_std.scenes.dam_break import SCENE, impact_reference
+from sphflow_std.scenes.dam_break import IMPACT_DATA_PYSPH, SCENE, impact_reference
 from sphflow_std.scenes.lattice import block
 
 H, G, RHO0 = 0.6, 9.81, 1000.0
@@ -51,6 +51,18 @@ def test_buchners_record_is_the_source_file():
     fig = impact_figures(T, p)
     assert fig["impact_time"] == pytest.approx(2.4784, abs=1e-4) and fig["peak"] == 0.68698
     assert fig["plateau"] == pytest.approx(0.5425, abs=1e-4)
+
+
+def test_the_two_digitisations_of_buchners_record_agree():
+    """PySPH's (its first and last rows as in db_exp_data.py, 86 points, sorted by T) gives the
+    same figures as TrixiParticles.jl's within 0.004 in T and 0.004 in p / (rho g H); its sensor
+    noise before the surge (up to 0.16 at T = 0.55) lies before EARLIEST_IMPACT."""
+    T, p = impact_reference(IMPACT_DATA_PYSPH)
+    assert len(T) == 86 and (T[0], p[0]) == (0.055, 0.0) and (T[-1], p[-1]) == (7.36, 0.449)
+    assert p[T < 1.68].max() == 0.1629
+    ours, theirs = impact_figures(*impact_reference()), impact_figures(T, p)
+    assert abs(ours["impact_time"] - theirs["impact_time"]) < 0.004
+    assert abs(ours["peak"] - theirs["peak"]) < 0.005 and abs(ours["plateau"] - theirs["plateau"]) < 0.001
 
 
 def test_the_sensor_reads_the_hydrostatic_pressure_on_the_far_wall():

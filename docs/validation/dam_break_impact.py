@@ -4,7 +4,8 @@
 
 For each dataset (its H/dx from its resolved case): the impact time, peak and plateau of the
 far-wall sensor (``impact_figures``: p / (rho g H) first reaching 0.1; the largest within T = 1
-after; the mean over T = 3.5-5), beside the same figures of Buchner's record; the far wall's
+after; the mean over T = 3.5-5), beside the same figures of Buchner's record in both
+digitisations (TrixiParticles.jl's, the reference, and PySPH's); the far wall's
 pressure force at its largest and over the plateau window; the particles past a wall surface,
 the deepest, and the energy budget's residual over its largest flow.
 """
@@ -16,7 +17,7 @@ import yaml
 
 from sphflow.budget import budget
 from sphflow_std.diagnostics.dam_break_impact import PLATEAU_WINDOW, impact_figures
-from sphflow_std.scenes.dam_break import impact_reference
+from sphflow_std.scenes.dam_break import IMPACT_DATA_PYSPH, impact_reference
 
 
 def row(name, fig):
@@ -25,7 +26,8 @@ def row(name, fig):
 
 def main(paths):
     print(f"{'':>14} | impact | peak   | plateau   (T = t sqrt(g/H), p / (rho g H))")
-    print(row("Buchner 2002", impact_figures(*impact_reference())))
+    print(row("Buchner, Trixi", impact_figures(*impact_reference())))
+    print(row("Buchner, PySPH", impact_figures(*impact_reference(IMPACT_DATA_PYSPH))))
     for path in paths:
         with xr.open_dataset(path) as ds:
             case = yaml.safe_load(ds.attrs["case"])

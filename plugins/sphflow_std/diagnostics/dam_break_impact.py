@@ -10,7 +10,9 @@ the particle spacing (dry points read 0), per metre of tank width. Nondimensiona
 record is: T = t sqrt(g / H), p / (rho0 g H), F / (rho0 g H^2).
 
 ``impact_figures`` reduces a record to the three numbers compared with Buchner's:
-- impact time: the first T at which p / (rho0 g H) reaches IMPACT_LEVEL (linear between samples);
+- impact time: the first T at which p / (rho0 g H) reaches IMPACT_LEVEL (linear between samples),
+  from EARLIEST_IMPACT on (before it the record is the sensor's noise: PySPH's digitisation reads
+  up to 0.16 there);
 - peak: the largest p / (rho0 g H) within PEAK_WINDOW after the impact (the first impact, before
   the plunging jet falls back, T ~ 5.8 in the experiment);
 - plateau: the mean of p / (rho0 g H) over PLATEAU_WINDOW (the water piled against the wall,
@@ -24,6 +26,9 @@ from sphflow.plugin import Options, Variable
 from .pressure_probe import probe_pressure
 
 IMPACT_LEVEL = 0.1
+# Ritter's dry-bed front, 2 sqrt(g H), the fastest a surge runs, needs T = 3.366 / 2 to cover the
+# 3.366H from the column to the far wall: no impact comes earlier
+EARLIEST_IMPACT = 1.68
 PEAK_WINDOW = 1.0
 PLATEAU_WINDOW = (3.5, 5.0)
 BUCHNER_P1_HEIGHT = 160.0 / 600.0
@@ -35,7 +40,7 @@ class ImpactOptions(Options):
 
 def impact_figures(T: np.ndarray, p: np.ndarray) -> dict[str, float]:
     """Impact time, peak and plateau (the module's definitions) of a nondimensional record."""
-    above = np.flatnonzero(p >= IMPACT_LEVEL)
+    above = np.flatnonzero((p >= IMPACT_LEVEL) & (T >= EARLIEST_IMPACT))
     if above.size == 0 or above[0] == 0:
         return {"impact_time": float("nan"), "peak": float("nan"), "plateau": float("nan")}
     k = above[0]

@@ -32,6 +32,7 @@ from .lattice import block, walls_around, whole
 
 FRONT_DATA = "dam_break_front.csv"
 IMPACT_DATA = "dam_break_buchner_p1.csv"
+IMPACT_DATA_PYSPH = "dam_break_buchner_p1_pysph.csv"  # a second digitisation, for their spread
 
 
 class DamBreakOptions(Options):
@@ -65,11 +66,12 @@ def front_reference() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return {name: tuple(np.array(col) for col in zip(*sorted(points))) for name, points in series.items()}
 
 
-@lru_cache(maxsize=1)
-def impact_reference() -> tuple[np.ndarray, np.ndarray]:
-    """Buchner's measured record at sensor P1 (data/dam_break_buchner_p1.csv): (T, p / (rho g H)),
-    T = t sqrt(g / H), in the order of the source (its T ascends)."""
-    rows = [(float(row["T"]), float(row["p"])) for row in _rows(IMPACT_DATA)]
+@lru_cache(maxsize=2)
+def impact_reference(name: str = IMPACT_DATA) -> tuple[np.ndarray, np.ndarray]:
+    """Buchner's measured record at sensor P1 as digitised in data/``name`` (by default
+    TrixiParticles.jl's; IMPACT_DATA_PYSPH is PySPH's): (T, p / (rho g H)), T = t sqrt(g / H)
+    ascending (a stable sort: PySPH's points are not all in order)."""
+    rows = sorted(((float(row["T"]), float(row["p"])) for row in _rows(name)), key=lambda r: r[0])
     return tuple(np.array(col) for col in zip(*rows))
 
 
