@@ -22,6 +22,17 @@ def sphflow(*args, cwd=None, timeout=600):
     return subprocess.run([str(SPHFLOW), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
+def run_dataset(out: Path, case: str, *sets: str, timeout=600):
+    """``sphflow run case --set S ... --out out`` as a user types it; its dataset, opened with
+    xarray. A run that does not complete fails the caller (a fixture: an error, not a test's
+    expected failure)."""
+    import xarray as xr
+
+    done = sphflow("run", case, *[a for s in sets for a in ("--set", s)], "--out", out, timeout=timeout)
+    assert done.returncode == 0, done.stderr
+    return xr.open_dataset(done.stdout.strip().splitlines()[-1])
+
+
 def progress_file(dataset: Path) -> Path:
     """OUT/<name>.progress.json, the file a run keeps beside OUT/<name>.nc(.part)."""
     return dataset.with_name(dataset.name.removesuffix(".part").removesuffix(".nc") + ".progress.json")

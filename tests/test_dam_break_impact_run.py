@@ -5,7 +5,8 @@ cases/dam_break_impact.yaml at H/dx = 20 (the case ships 40), to T = t sqrt(g / 
 The sensor on the far wall at 160 mm (Buchner's P1) is reduced to three figures
 (``impact_figures``: the impact time where p / (rho g H) first reaches 0.1, the peak within
 T = 1 after it, the mean over T = 3.5-5) and compared with the same figures of Buchner's record
-(data/dam_break_buchner_p1.csv: 2.478, 0.687, 0.542). The tolerance of a figure is the sum of
+(data/dam_break_buchner_p1.csv, TrixiParticles.jl's digitisation: 2.478, 0.687, 0.542; PySPH's
+independent one agrees within 0.004, negligible beside the spreads below). The tolerance of a figure is the sum of
 two measured spreads of sphflow's own figure (2026-12-20, one numba thread): its change between
 H/dx = 20 and 40 (impact time 3.426 -> 3.224, plateau 0.171 -> 0.255, peak 4.50 -> 0.59) and
 its change when the step is halved at H/dx 20 (cfl 0.5 -> 0.25: 3.426 -> 3.428, plateau 0.171 ->
@@ -15,14 +16,12 @@ impact comes 0.95 late (0.75 at H/dx 40) and the plateau is a third of Buchner's
 below). The peak is not compared: a sampled acoustic spike at H/dx 20 (4.5), it moves more than
 it is off. What holds: the budget closes, and no fluid particle gets among the wall particles.
 """
-import numpy as np
 import pytest
-import xarray as xr
 
 from sphflow.budget import budget
 from sphflow_std.diagnostics.dam_break_impact import impact_figures
 from sphflow_std.scenes.dam_break import impact_reference
-from support import sphflow
+from support import run_dataset
 
 CASE = "cases/dam_break_impact.yaml"
 # |figure(H/dx 40) - figure(H/dx 20)| + |figure(cfl 0.25) - figure(cfl 0.5)| at H/dx 20
@@ -35,11 +34,7 @@ LATE_IMPACT = ("known: the surge reaches the far wall late (impact T = 3.43 at H
 
 @pytest.fixture(scope="module")
 def run20(tmp_path_factory):
-    out = tmp_path_factory.mktemp("dam_break_impact")
-    done = sphflow("run", CASE, "--set", "discretization.resolution=40", "--set", "output.snapshots=false",
-                   "--out", out)
-    assert done.returncode == 0, done.stderr
-    return xr.open_dataset(out / "dam_break_impact.nc")
+    return run_dataset(tmp_path_factory.mktemp("impact"), CASE, "discretization.resolution=40", "output.snapshots=false")
 
 
 def figures(ds):
@@ -88,11 +83,8 @@ def test_the_plateau_is_buchners_within_the_discretisation_spread(run20):
 
 @pytest.fixture(scope="module")
 def run20_half_step(tmp_path_factory):
-    out = tmp_path_factory.mktemp("dam_break_impact_half_step")
-    done = sphflow("run", CASE, "--set", "discretization.resolution=40", "--set", "time.cfl=0.25",
-                   "--set", "output.snapshots=false", "--out", out, timeout=3600)
-    assert done.returncode == 0, done.stderr
-    return xr.open_dataset(out / "dam_break_impact.nc")
+    return run_dataset(tmp_path_factory.mktemp("impact_half_step"), CASE, "discretization.resolution=40",
+                       "time.cfl=0.25", "output.snapshots=false", timeout=3600)
 
 
 @pytest.mark.slow
