@@ -7,7 +7,8 @@ neighbours f with the hydrostatic correction of the body force (their eq. 27),
 
 its density from the equation of state, and for the viscous term (no-slip) the velocity
 2 u_w - u~_w, u~_w = sum_f u_f W_wf / sum_f W_wf, so the fluid sees the prescribed wall velocity
-u_w at the wall surface (their eq. 22-23). Free slip drops the fluid-wall viscous pairs. The
+u_w at the wall surface (their eq. 22-23). Free slip drops the fluid-wall viscous pairs. With
+``nonnegative_pressure`` the wall pressure is clamped at zero (see the option). The
 continuity and pressure terms use u_w itself. Walls do not move (a_w = 0); a wall may slide
 along itself with a constant prescribed velocity (Couette flow).
 """
@@ -22,13 +23,28 @@ from sphflow.plugin import Boundary, Options
 
 class WallOptions(Options):
     slip: Literal["no_slip", "free_slip"] = "no_slip"
+    nonnegative_pressure: bool = False
+    """Clamp the extrapolated wall pressure at p_w >= 0 (off by default: Adami's eq. 27 as is).
+
+    Why: where a thin film or a lone particle runs along a wall, the wall particles' pressure is
+    extrapolated from it alone and mirrors its pressure; when it rarefies (p < 0) both terms of
+    the pressure pair are negative and the wall pulls it in. Measured on the impact case with
+    free-slip walls at H/dx 20 (docs/validation/dam_break.md, "the wall defect"): a particle
+    with no fluid neighbour running up the far wall swings between p = +25 and -37 kPa, its
+    wall neighbours' p_w with it, and is pulled into the wall at the wall's top. DualSPHysics
+    clamps its boundary particles' density at rho0 for the same reason ("to prevent absorption
+    of fluid particles by boundaries", JSphCpu.cpp, the boundary density update)."""
 
 
 @njit(cache=True)
 def wall_pressure(sum_w, sum_wp, sum_rho_g_r, prm):
+    """Adami's eq. 27; prm[0] = 1 clamps it at zero (``nonnegative_pressure``)."""
     if sum_w <= 0.0:
         return 0.0  # no fluid within reach: the wall particle takes no part
-    return (sum_wp + sum_rho_g_r) / sum_w
+    p_w = (sum_wp + sum_rho_g_r) / sum_w
+    if prm[0] > 0.0 and p_w < 0.0:
+        return 0.0
+    return p_w
 
 
 def no_slip(opts):
@@ -36,7 +52,7 @@ def no_slip(opts):
 
 
 def parameters(opts, domain):
-    return np.zeros(1)
+    return np.array([1.0 if opts.nonnegative_pressure else 0.0])
 
 
 def check(opts, domain):
