@@ -13,21 +13,22 @@
 # anything a few thousand particles resolve; fluid.nu only sets the viscous time-step limit, which
 # does not bind, and must be > 0 for the operator to run). delta-SPH: Antuono's diffusion, delta 0.1.
 # Measured (L/dx 40, this file): the front Z = x_front / L (surge_front: the furthest floor particle
-# connected to the column) against the experiments' mean at T = 1, 2, 3: +7.4%, +1.1%, +2.4%;
-# largest over the compared frames (T = 1 to 3.2): +9.8% at T = 1.2 (the experiments differ from
-# their mean by up to 4.6% at T = 1.2 and at T = 3). L/dx 20: +4.4%, +2.2%, -2.2%, largest
-# +6.2% at T = 1.2; L/dx 80: +9.7%, +5.5%, +3.2%, largest +9.7% at T = 1. Averaged over the compared
-# frames +1.5% / +4.6% / +4.4% at L/dx 20 / 40 / 80: converged to about +4.5%, while one frame's
-# front jumps by up to 10% between resolutions where the thin tip breaks (docs/validation/dam_break.md).
-# Robustness: no particle leaves the tank, but up to 5 free-surface particles left on the left
-# wall end past its surface, the deepest 0.63 dx (among the first wall layer) after T = 3.4
-# (particles_outside, wall_penetration; 0.66 dx at L/dx 80; a known defect).
-# measured: surge_front_error +7.43e-02 at t=0.08626347 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
-# measured: surge_front_error +1.13e-02 at t=0.17252694 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
-# measured: surge_front_error +2.39e-02 at t=0.25879041 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
+# connected to the column) against the experiments' mean at T = 1, 2, 3: +7.5%, +5.7%, +2.5%;
+# largest over the compared frames (T = 1 to 3.2): +9.9% at T = 1.2 (the experiments differ from
+# their mean by up to 4.6% at T = 1.2 and at T = 3); averaged over the compared frames +3.9%.
+# Without the wall-pressure clamp (the figures before 2026-12-21): +7.4%, +1.1%, +2.4%, largest
+# +9.8%, average +4.6% (L/dx 20 / 80: +1.5% / +4.4%; docs/validation/dam_break.md).
+# Walls: the extrapolated wall pressure is clamped at zero (dummy_wall's nonnegative_pressure, as
+# DualSPHysics clamps its boundary density at rho0): without it free-surface particles left on the
+# left wall drift 0.63 dx past its surface (a negative wall pressure pulls them in); with it none
+# crosses a wall (particles_outside 0, wall_penetration 0.000 dx) and the front moves by +0.1 to
+# +4.6 points (docs/validation/dam_break.md, "the wall defect").
+# measured: surge_front_error +7.49e-02 at t=0.08626347 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
+# measured: surge_front_error +5.67e-02 at t=0.17252694 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
+# measured: surge_front_error +2.53e-02 at t=0.25879041 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
 # command: sphflow run cases/dam_break.yaml --out runs && python tests/test_case_headers.py cases/dam_break.yaml runs/dam_break.nc
 # command: python docs/validation/dam_break_front.py runs/dam_break.nc   # the front table, each experiment, the max over T >= 1
-# (119 s wall, one numba thread, load average 6-8 on 2 cores, 2026-12-20)
+# (269 s wall, one numba thread, load average 6-7 on 2 cores, 2026-12-21, with output.snapshots=false: the same numbers)
 name: dam_break
 scene:
   name: dam_break
@@ -49,7 +50,8 @@ physics:
     - name: gravity
       g: [0.0, -9.81]
   boundaries:
-    - dummy_wall
+    - name: dummy_wall
+      nonnegative_pressure: true
 time:
   t_end: 0.34505388
   integrator: kick_drift_kick

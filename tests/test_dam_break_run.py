@@ -8,10 +8,11 @@ is the sum of two measured spreads, neither of them sphflow's error:
 - the experiments' own: the largest |Z_series / Z_mean - 1| among the series covering T
   (1.8-3.8% at T = 1, 1.6-3.2% at 1.5, 0.6-1.6% at 2, 0.6-4.4% at 2.5, 0.3-4.6% at 3);
 - the discretisation's: the largest change of Z between L/dx = 20 and 40 over the compared
-  frames, relative to the experiments' mean: 0.047 at T = 3.2 (3.0-4.7% at most frames, the
-  finer front faster; measured 2026-12-20, both runs' fronts in docs/validation/dam_break.md).
-Measured at L/dx 20: errors +4.4% / +2.2% / -2.2% at T = 1 / 2 / 3, largest +6.2% at T = 1.2,
-where the tolerance is 4.6% + 4.7%; a front 10% too fast or too slow fails at every frame.
+  frames, relative to the experiments' mean: 0.046 at T = 3.2 (3.0-4.6% at most frames, the
+  finer front faster; measured 2026-12-21 with the clamped wall pressure the case ships, both
+  runs' fronts in docs/validation/dam_break.md; 0.047 without the clamp).
+Measured at L/dx 20: errors +4.4% / +2.3% / -2.0% at T = 1 / 2 / 3, largest +6.3% at T = 1.2,
+where the tolerance is 4.6% + 4.6%; a front 10% too fast or too slow fails at every frame.
 """
 import numpy as np
 import pytest
@@ -22,10 +23,7 @@ from sphflow_std.scenes.dam_break import front_reference
 from support import sphflow
 
 CASE = "cases/dam_break.yaml"
-KNOWN_WALL_DEFECT = ("known: free-surface particles left on the left wall as the column falls drift past its "
-                     "surface (0.09 dx at L/dx 20; 0.63 dx at 40): isolated particles with few neighbours and "
-                     "pressures far from hydrostatic, which the dummy wall's extrapolated pressure does not hold off")
-RESOLUTION_CHANGE = 0.047  # largest |Z(40) - Z(20)| / Z_mean over the compared frames
+RESOLUTION_CHANGE = 0.046  # largest |Z(40) - Z(20)| / Z_mean over the compared frames
 
 
 def experiments_spread(T: float) -> float:
@@ -61,8 +59,10 @@ def test_no_fluid_particle_gets_among_the_wall_particles(run20):
 
 
 @pytest.mark.validation
-@pytest.mark.xfail(strict=True, reason=KNOWN_WALL_DEFECT)
 def test_no_fluid_particle_crosses_a_wall_surface(run20):
+    """Zero past a wall surface with the wall pressure clamped at zero (dummy_wall's
+    nonnegative_pressure, as the case ships); without it 2 particles at L/dx 20 (the strict
+    xfail this was until 2026-12-21)."""
     assert int(run20.particles_outside.max()) == 0
 
 
@@ -77,7 +77,7 @@ def run40(tmp_path_factory):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=KNOWN_WALL_DEFECT)
 def test_at_the_shipped_size_no_fluid_particle_gets_among_the_wall_particles(run40):
-    """Measured 0.63 dx deep after T = 3.4 (5 particles past the left wall at y = 1.2-1.8 L)."""
+    """Measured 0.000 dx with the clamped wall pressure; without it 0.63 dx deep after T = 3.4 (5
+    particles past the left wall at y = 1.2-1.8 L: the strict xfail this was until 2026-12-21)."""
     assert float(run40.wall_penetration.max()) < 0.5
