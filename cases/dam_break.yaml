@@ -28,7 +28,7 @@
 # measured: surge_front_error +2.53e-02 at t=0.25879041 (experiments' mean, Martin & Moyce 1952 and Koshizuka & Oka 1996)
 # command: sphflow run cases/dam_break.yaml --out runs && python tests/test_case_headers.py cases/dam_break.yaml runs/dam_break.nc
 # command: python docs/validation/dam_break_front.py runs/dam_break.nc   # the front table, each experiment, the max over T >= 1
-# (269 s wall, one numba thread, load average 6-7 on 2 cores, 2026-12-21, with output.snapshots=false: the same numbers)
+# (348 s wall as shipped, 269 s with output.snapshots=false: the same numbers; one numba thread, load average 5-7 on 2 cores, 2026-12-21)
 name: dam_break
 scene:
   name: dam_break
