@@ -31,7 +31,9 @@ class WallOptions(Options):
     the pressure pair are negative and the wall pulls it in. Measured on the impact case with
     free-slip walls at H/dx 20 (docs/validation/dam_break.md, "the wall defect"): a particle
     with no fluid neighbour running up the far wall swings between p = +25 and -37 kPa, its
-    wall neighbours' p_w with it, and is pulled into the wall at the wall's top. DualSPHysics
+    wall neighbours' p_w with it, and is pulled into the wall at the wall's top. On
+    cases/dam_break.yaml (no-slip, which ships it) it keeps out the free-surface particles left on
+    the left wall (0.63 dx past its surface without it, none with it, at L/dx 40). DualSPHysics
     clamps its boundary particles' density at rho0 for the same reason ("to prevent absorption
     of fluid particles by boundaries", JSphCpu.cpp, the boundary density update)."""
 
