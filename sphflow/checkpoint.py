@@ -1,9 +1,8 @@
 """Checkpoints: the full state at an output time, so an interrupted run resumes exactly.
 
-Written at every frame, before the frame itself, through a temporary file and a rename, so
-a crash of the process at any moment leaves either the previous checkpoint or the new one,
-never half of one (no fsync, like the recorder's frames: after a power loss the checksum
-below refuses a file the OS had not yet written out). A run resumed from it repeats that frame and goes on bit for bit as if never
+Written at every frame, before the frame itself, through :mod:`sphflow.atomic` (a temporary
+file, fsync, rename), so a crash of the process or of the machine at any moment leaves either
+the previous checkpoint or the new one, never half of one. A run resumed from it repeats that frame and goes on bit for bit as if never
 stopped: the state is kept in its in-memory particle order and the neighbour list is rebuilt
 at every frame in both runs (the pair loop is a gather with no reductions, so the thread count
 does not matter).
@@ -15,13 +14,12 @@ instead of resuming from wrong numbers.
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 
+from .atomic import replacing
 from .errors import CaseError
 
 FORMAT = 3  # bump when the fields change: an older file is then refused, not misread
@@ -64,14 +62,8 @@ class Checkpoint:
         """Write atomically; on failure (a full disk) the previous checkpoint stays as it was."""
         path = Path(path)
         arrays = self._arrays()
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, format=np.asarray(FORMAT), sha256=np.asarray(_digest(arrays)), **arrays)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        with replacing(path) as fh:
+            np.savez(fh, format=np.asarray(FORMAT), sha256=np.asarray(_digest(arrays)), **arrays)
 
     @classmethod
     def load(cls, path: Path) -> "Checkpoint":
@@ -117,7 +109,7 @@ def checkpoint_path(dataset: Path) -> Path:
 
 
 def remove_stale_temporaries(path: Path) -> None:
-    """Delete the temporary files of :meth:`Checkpoint.save` at ``path`` left by a process
+    """Delete the temporary files of an atomic write of ``path`` (:mod:`sphflow.atomic`) left by a process
     killed inside it; call only while holding the dataset's lock, so no live writer owns them."""
     path = Path(path)
     for stale in path.parent.glob(f"{path.name}*.tmp"):

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
 from pathlib import Path
 
 import typer
 
+from .atomic import move_into_place
 from .console import err, fail, output_failed
 from .terms import TERMS
 
@@ -155,7 +155,7 @@ def _write_vtk(ds, frames: list[int], vtk: Path, stem: str) -> tuple[int, int]:
         group = VtkGroup(str(part))
         n, dim = _write_frames(ds, frames, vtk, stem, part, group)
         group.save()
-        os.replace(f"{part}.pvd", vtk / f"{stem}.pvd")
+        move_into_place(Path(f"{part}.pvd"), vtk / f"{stem}.pvd")
     except OSError:
         if group is not None:
             with contextlib.suppress(OSError):
@@ -189,7 +189,7 @@ def _write_frames(ds, frames: list[int], vtk: Path, stem: str, part: Path, group
         if "free_surface" in ds:  # per frame: 0 inside, 1 near the free surface, 2 on it (flag_meanings)
             data["free_surface"] = np.ascontiguousarray(ds["free_surface"].values[k], dtype=np.float64)
         frame = vtk / f"{stem}_{k:04d}.vtu"
-        os.replace(pointsToVTK(str(part), *(np.ascontiguousarray(c) for c in pos), data=data), frame)
+        move_into_place(Path(pointsToVTK(str(part), *(np.ascontiguousarray(c) for c in pos), data=data)), frame)
         group.addFile(filepath=str(frame), sim_time=float(ds["time"].values[k]))
     return n, dim
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import netCDF4
 import numpy as np
 
+from .atomic import move_into_place
 from .errors import CaseError
 from .plugin import Variable
 
@@ -112,8 +113,7 @@ class Recorder:
         self.ds.close()
         if not into_place:
             return self.part
-        os.replace(self.part, self.path)
-        return self.path
+        return move_into_place(self.part, self.path)
 
     def abandon(self) -> Path:
         """Close after a failed write without touching the file further; it stays ``.part``,
@@ -158,5 +158,4 @@ def write_dataset(ds, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     part = path.with_name(path.name + ".part")
     ds.to_netcdf(part)
-    os.replace(part, path)
-    return path
+    return move_into_place(part, path)

@@ -11,9 +11,10 @@ from __future__ import annotations
 import fcntl
 import json
 import os
-import tempfile
 import time
 from pathlib import Path
+
+from .atomic import replacing
 
 SUFFIX = ".progress.json"
 
@@ -33,16 +34,8 @@ class ProgressFile:
     def write(self, status: str, t: float, step: int, frames: int, dataset: Path) -> None:
         record = {"status": status, "t": float(t), "t_end": self.t_end, "step": int(step), "frames": int(frames),
                   "dataset": str(dataset), "pid": os.getpid(), "updated": time.time()}
-        fd, tmp = tempfile.mkstemp(prefix=self.path.name, suffix=".tmp", dir=self.path.parent)
-        try:
-            with os.fdopen(fd, "w") as fh:
-                json.dump(record, fh)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, self.path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        with replacing(self.path, "w") as fh:
+            json.dump(record, fh)
 
 
 def read_progress(path: Path) -> dict:

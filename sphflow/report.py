@@ -51,7 +51,8 @@ from scipy.optimize import brentq
 
 from . import budget as energy
 from .errors import CaseError
-from .runner import Manifest, combine, write_atomic
+from .atomic import write_atomic
+from .runner import Manifest, combine
 
 RESOLUTION_KEY = "discretization.resolution"
 ASSUMED_ORDER = 2.0  # Richardson order when the three finest runs give none

@@ -51,6 +51,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 from rich.text import Text
 
+from .atomic import write_atomic
 from .checkpoint import checkpoint_path
 from .compose import Model, compose
 from .config import Case, _read_yaml, _set_path, case_from_dict
@@ -288,21 +289,6 @@ def plan(sweep: Sweep) -> Plan:
 
 # ---------------------------------------------------------------------------------------------
 # the manifest
-
-
-def write_atomic(path: Path, data: str | bytes) -> None:
-    """Write through a temporary file in the same folder and a rename: a reader, or a sweep
-    killed mid-write, never sees half a file."""
-    tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
-    try:
-        if isinstance(data, bytes):
-            tmp.write_bytes(data)
-        else:
-            tmp.write_text(data)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 @dataclass
