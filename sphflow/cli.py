@@ -20,7 +20,7 @@ from . import cli_analysis, cli_outputs, cli_reference, cli_runner, registry
 from .compose import Model, compose
 from .config import Case, load_case, parse_overrides
 from .console import SHOW_TRACEBACK, bad_input, err, fail, internal_error, out, output_failed
-from .errors import EXIT, INTERRUPTED_EXIT, IO_ERROR
+from .errors import EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Plugin-based SPH for viscous free-surface flows.")
@@ -33,8 +33,12 @@ SetOption = typer.Option(None, "--set", help="override a case key: KEY=VALUE, KE
 
 def _load(case_file: Path, sets: list[str] | None) -> tuple[Case, Model]:
     with bad_input():
-        case = load_case(case_file, parse_overrides(sets or []))
-        return case, compose(case)
+        return _composed(case_file, sets)
+
+
+def _composed(case_file: Path, sets: list[str] | None) -> tuple[Case, Model]:
+    case = load_case(case_file, parse_overrides(sets or []))
+    return case, compose(case)
 
 
 @app.command()
@@ -52,18 +56,20 @@ def run(
     A run that did not finish (killed, interrupted, stopped by a full disk) leaves its dataset and
     checkpoint in OUT: --resume goes on with it, --overwrite discards it; a plain run refuses it.
     A dataset already there is replaced when the run ends, only by a run that completes: one that
-    does not leaves it in place and keeps its own frames in OUT/<case name>.nc.part."""
+    does not leaves it in place and keeps its own frames in OUT/<case name>.nc.part.
+    With SPHFLOW_OUTCOME set, the outcome is also written there as data (sphflow.outcome)."""
+    from .outcome import OutcomeRecorder
     from .stopping import Interrupted, stop_if_asked, stop_on_signals
 
     with stop_on_signals() as stop:  # before the slow imports: SIGINT, SIGTERM, SIGHUP all end as interrupted
         try:
-            from .outdir import OutputFailed
-            from .runs import run_case  # numba and the loop load only for a real run
+            with bad_input(), OutcomeRecorder() as outcome:  # the recorder sees a CaseError before bad_input
+                from .outdir import OutputFailed
+                from .runs import run_case  # numba and the loop load only for a real run
 
-            case, model = _load(case_file, sets)
-            stop_if_asked(stop, "during start-up")
-            options = {"resume": resume, "overwrite": overwrite, "note": _note}
-            with bad_input():
+                case, _ = _composed(case_file, sets)
+                stop_if_asked(stop, "during start-up")
+                options = {"resume": resume, "overwrite": overwrite, "note": _note}
                 try:
                     if err.is_terminal:
                         with _progress(case.time.t_end) as on_step:
@@ -71,9 +77,12 @@ def run(
                     else:
                         result = run_case(case, out_dir, should_stop=stop, **options)
                 except OutputFailed as exc:  # before any work: no room for the first frame
-                    err.print(f"[bold red]io_error:[/] {escape(str(exc))}; nothing was written: free space (or give "
-                              "another --out), then run the same command again", highlight=False, soft_wrap=True)
+                    message = f"{exc}; nothing was written: free space (or give another --out), then run the same " \
+                              "command again"
+                    outcome.record(IO_FAILED, message)
+                    err.print(f"[bold red]io_error:[/] {escape(message)}", highlight=False, soft_wrap=True)
                     raise typer.Exit(IO_ERROR) from None
+                outcome.record(result.status, result.message, result.t, result.steps)
         except Interrupted as exc:
             err.print(f"[red]interrupted[/]: {exc}", soft_wrap=True)
             raise typer.Exit(INTERRUPTED_EXIT) from None

@@ -1,6 +1,6 @@
 """How a command ends: bad input (:class:`CaseError`), the statuses a run ends with, and the exit
-code of each, in one place for the CLI, the run, the sweep (which reads its child runs' exit
-codes back as statuses) and the signal handling. Imports nothing, so it is cheap to load first.
+code of each, in one place for the CLI, the run, the sweep (whose child runs' outcome records
+name these statuses) and the signal handling. Imports nothing, so it is cheap to load first.
 """
 from __future__ import annotations
 
@@ -14,10 +14,11 @@ COMPLETED, FAILED, DIVERGED, IO_FAILED, INTERRUPTED = "completed", "failed", "di
 ENDINGS = (COMPLETED, FAILED, DIVERGED, INTERRUPTED, IO_FAILED)
 FINISHED = (COMPLETED, DIVERGED)  # a run that ended so is not resumed: a rerun would only repeat it
 
+BAD_INPUT_STATUS = "bad input"  # a run refused before it started (its outcome record, not a dataset's status)
+
 # The exit code of each ending of `sphflow run` (and, for bad input, of every command).
-EXIT = {COMPLETED: 0, FAILED: 1, "bad input": 2, DIVERGED: 3, IO_FAILED: 4, INTERRUPTED: 130}
+EXIT = {COMPLETED: 0, FAILED: 1, BAD_INPUT_STATUS: 2, DIVERGED: 3, IO_FAILED: 4, INTERRUPTED: 130}
 INTERNAL_ERROR = EXIT[FAILED]  # a bug in sphflow or a plugin: one line, the traceback only on request
-BAD_INPUT = EXIT["bad input"]
+BAD_INPUT = EXIT[BAD_INPUT_STATUS]
 IO_ERROR = EXIT[IO_FAILED]  # an output could not be written (a full disk, an I/O error)
 INTERRUPTED_EXIT = EXIT[INTERRUPTED]  # a stop signal (SIGINT, SIGTERM, SIGHUP)
-STATUS_OF_EXIT = {code: status for status, code in EXIT.items() if code != BAD_INPUT}  # a child run read back

@@ -55,8 +55,8 @@ from .atomic import write_atomic
 from .checkpoint import checkpoint_path
 from .compose import Model, compose
 from .config import Case, _read_yaml, _set_path, case_from_dict
-from .errors import (COMPLETED, DIVERGED, ENDINGS, FAILED, FINISHED, INTERRUPTED, IO_FAILED, STATUS_OF_EXIT,
-                     CaseError)
+from .errors import BAD_INPUT_STATUS, COMPLETED, DIVERGED, ENDINGS, FAILED, FINISHED, INTERRUPTED, IO_FAILED, CaseError
+from .outcome import OUTCOME_ENV, outcome_path, read_outcome
 from .outdir import dataset_lock, usable_folder
 from .output import PARTICLE_DIM, write_dataset
 
@@ -544,7 +544,8 @@ def execute(job: Job) -> Ended:
     start = time.perf_counter()
     if _PASS_ON.received:  # a pool worker handed this job as the sweep was being stopped
         return Ended(INTERRUPTED, "the sweep was stopped before this run started", 0.0)
-    env = {**os.environ, **({"NUMBA_NUM_THREADS": "1"} if job.single_thread else {})}
+    env = {**os.environ, OUTCOME_ENV: str(outcome_path(job.dataset)),
+           **({"NUMBA_NUM_THREADS": "1"} if job.single_thread else {})}
     cmd = [sys.executable, "-m", "sphflow", "run", job.case_file, "--out", job.runs_dir]
     with open(job.log_file, "a") as log:
         fcntl.flock(log, fcntl.LOCK_EX)
@@ -572,6 +573,7 @@ def _resume_or_clear(dataset: Path) -> list[str]:
     there keeps its files (CaseError). The child takes the lock again for its whole run."""
     part = dataset.with_name(dataset.name + ".part")
     with dataset_lock(dataset):
+        outcome_path(dataset).unlink(missing_ok=True)  # the last attempt's: this one writes its own
         if checkpoint_path(dataset).exists() and (dataset.exists() or part.exists()):
             return ["--resume"]
         for leftover in (dataset, part):
@@ -595,22 +597,22 @@ def _wait(child: subprocess.Popen, timeout: float | None) -> int | None:
 
 
 def _outcome(job: Job, code: int | None) -> tuple[str, str]:
+    """(status, message) of the run from the outcome record its child wrote (sphflow.outcome);
+    without one that matches its exit code, the child was killed or did not get to its end."""
     if code is None:
         return FAILED, f"timed out after {job.timeout:g} s"
-    status, message = _dataset_status(job.dataset)
-    if code in STATUS_OF_EXIT and status == STATUS_OF_EXIT[code]:
-        return status, message
-    return FAILED, f"sphflow run exited with status {code}; see the log" + _last_error(job.log_file)
+    record = read_outcome(outcome_path(job.dataset))
+    if record is None or record.exit_code != code:
+        return FAILED, _without_record(code)
+    if record.status == BAD_INPUT_STATUS:
+        return FAILED, f"sphflow run exited with status {code}; see the log: {record.message}"
+    return record.status, record.message
 
 
-def _last_error(log_file: str) -> str:
-    """': <the error line>' of a run that refused its input (exit 2), so the manifest says why."""
-    try:
-        lines = Path(log_file).read_text(errors="replace").splitlines()
-    except OSError:
-        return ""
-    errors = [line for line in lines if line.startswith("error:")]
-    return f": {errors[-1].removeprefix('error:').strip()}" if errors else ""
+def _without_record(code: int) -> str:
+    if code < 0:
+        return f"sphflow run was killed by {signal.Signals(-code).name} before it recorded an outcome; see the log"
+    return f"sphflow run exited with status {code} without recording an outcome; see the log"
 
 
 # ---------------------------------------------------------------------------------------------

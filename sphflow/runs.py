@@ -33,6 +33,7 @@ class RunResult:
     steps: int
     rhs_evaluations: int
     n_particles: int
+    t: float  # simulated time reached
 
 
 def _diagnostics(model: Model):
@@ -252,11 +253,13 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
         recorder.abandon()
         message = (f"{recorder.part}: the dataset could not be finished ({exc}); every frame is kept in it; "
                    "free space, then run the same command with --resume")
-        return RunResult(recorder.part, "io_error", message, wall, outcome.steps, sim.rhs_fn.evaluations, P.n)
+        return RunResult(recorder.part, "io_error", message, wall, outcome.steps, sim.rhs_fn.evaluations, P.n,
+                         outcome.t)
     if outcome.status == "completed":
         ckpt.unlink(missing_ok=True)
     _final_progress(progress_file, outcome.status, outcome.t, outcome.steps, progress["frames"], path)
-    return RunResult(path, outcome.status, outcome.message + placed, wall, outcome.steps, sim.rhs_fn.evaluations, P.n)
+    return RunResult(path, outcome.status, outcome.message + placed, wall, outcome.steps, sim.rhs_fn.evaluations, P.n,
+                     outcome.t)
 
 
 def _room_to_start(model: Model, dataset: Path, checkpoint: Checkpoint | None) -> None:
@@ -313,4 +316,5 @@ def _stop_on_io_error(failure: OutputFailed, recorder: Recorder, saved: Checkpoi
         path, placed = _finish(recorder, "io_error", _final_attrs(message, wall, sim, steps, failure.t, earlier_builds))
     except (OSError, RuntimeError):
         path, placed = recorder.abandon(), ""
-    return RunResult(path, "io_error", message + placed, wall, steps, sim.rhs_fn.evaluations, sim.particles.n)
+    return RunResult(path, "io_error", message + placed, wall, steps, sim.rhs_fn.evaluations, sim.particles.n,
+                     failure.t)
