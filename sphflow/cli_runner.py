@@ -1,6 +1,6 @@
 """Typer commands of the job runner: ``sphflow sweep``, ``sphflow status``, ``sphflow report``.
 
-Registered in :mod:`sphflow.cli` with ``app.command()(...)``. The runner and the report are
+Registered in :mod:`sphflow.cli` with ``app.command()(...)``. The sweep and the report are
 imported inside the commands, so other commands do not pay for xarray and matplotlib.
 """
 from __future__ import annotations
@@ -10,9 +10,12 @@ from typing import Optional
 
 import typer
 from rich.markup import escape
+from rich.table import Table
+from rich.text import Text
 
 from .console import bad_input, err, fail, out, output_failed
-from .errors import COMPLETED, DIVERGED, EXIT, FAILED, INTERRUPTED, INTERRUPTED_EXIT, IO_FAILED, CaseError
+from .errors import (COMPLETED, DIVERGED, FAILED, INTERRUPTED, INTERRUPTED_EXIT, IO_FAILED, PENDING, RUNNING, CaseError,
+                     sweep_exit_code)
 
 # Above either, `sphflow sweep` asks for --yes. At the ~1.2e5 particle-steps/s one core does
 # under load (docs/performance.md), 1e10 particle-steps are a day of one core; and every run is
@@ -22,13 +25,8 @@ CONFIRM_RUNS = 1000
 CONFIRM_PARTICLE_STEPS = 1e10
 
 
-def _exit_status(manifest) -> int:
-    statuses = {record.status for record in manifest.runs.values()}
-    if statuses & {FAILED, INTERRUPTED}:
-        return EXIT[FAILED]
-    if IO_FAILED in statuses:
-        return EXIT[IO_FAILED]
-    return EXIT[DIVERGED] if DIVERGED in statuses else EXIT[COMPLETED]
+STYLE = {PENDING: "dim", RUNNING: "cyan", COMPLETED: "green", FAILED: "red", DIVERGED: "yellow",
+         INTERRUPTED: "magenta", IO_FAILED: "red"}  # of each status in `sphflow status`
 
 
 def sweep(
@@ -49,7 +47,8 @@ def sweep(
     stops the running runs, which keep their datasets and checkpoints.
     Exit status: 0 all runs completed, 3 some diverged, 4 some could not write their output
     (or the sweep its own), 1 some failed, 2 bad input, 130 interrupted."""
-    from .runner import SweepInterrupted, load_sweep, plan, run_sweep
+    from .sweep.executors import SweepInterrupted, run_sweep
+    from .sweep.spec import load_sweep, plan
 
     with bad_input():
         runs = load_sweep(sweep_file, max_runs=None if yes else CONFIRM_RUNS)
@@ -68,7 +67,7 @@ def sweep(
             raise typer.Exit(INTERRUPTED_EXIT) from None
     err.print(manifest.tally())
     print(manifest.path.with_name("sweep.nc"))
-    raise typer.Exit(_exit_status(manifest))
+    raise typer.Exit(sweep_exit_code({run.status for run in manifest.runs.values()}))
 
 
 def status(target: Path = typer.Argument(..., help="sweep folder, or a run's dataset (.nc, .nc.part) or progress file")):
@@ -76,11 +75,24 @@ def status(target: Path = typer.Argument(..., help="sweep folder, or a run's dat
     log), or one run's progress from OUT/<name>.progress.json (status, t of t_end, step, frames)."""
     with bad_input():
         if target.is_dir():
-            from .runner import status_table
-
             out.print(status_table(target))
         else:
             out.print(_run_status(target), highlight=False, soft_wrap=True)
+
+
+def status_table(out_dir: Path) -> Table:
+    """The manifest of a sweep folder as a table: one row per run."""
+    from .sweep.manifest import Manifest
+    from .sweep.spec import label
+
+    manifest = Manifest.load(Path(out_dir))
+    keys = [key for axis in manifest.axes for key in axis]
+    table = Table("run", *keys, "status", "wall (s)", "message", "log", title=f"{manifest.sweep}: {manifest.tally()}")
+    for r in manifest.runs.values():
+        wall = f"{r.wall_time_s:.1f}" if r.wall_time_s is not None else ""
+        table.add_row(r.id, *(str(label(r.values[key])) for key in keys), Text(r.status, STYLE[r.status]),
+                      wall, Text(r.message), r.log)
+    return table
 
 
 def _run_status(target: Path) -> str:

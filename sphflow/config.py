@@ -224,7 +224,7 @@ class Case(Strict):
             if data[section][key] is None:
                 del data[section][key]
         for key, _, choice in self.plugin_choices():
-            _set_path(data, key.split("."), choice.as_yaml())
+            set_path(data, key.split("."), choice.as_yaml())
         return data
 
     def to_yaml(self) -> str:
@@ -241,7 +241,7 @@ _RECORDED_WHEN_NAMED = (("physics", "pressure_gradient"), ("physics", "continuit
 # loading
 
 
-def _set_path(data: dict, path: list[str], value) -> None:
+def set_path(data: dict, path: list[str], value) -> None:
     node = data
     for part in path[:-1]:
         if isinstance(node, list):
@@ -298,7 +298,7 @@ def _refuse_overlap(key: str, item: str, given: dict[str, str]) -> None:
                             f"give each key once: either {outer} whole or its keys one by one")
 
 
-def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
+def read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
     """The data and node tree of a YAML file; raises CaseError naming the file (and line)."""
     try:
         with open(path, "rb") as fh:
@@ -551,11 +551,11 @@ def _resolve_plugins(case: Case, source: str, node) -> None:
 def load_case(path: str | Path, overrides: dict[str, Any] | None = None) -> Case:
     """Read, override, validate and resolve a case file; raises CaseError on any bad input."""
     path = Path(path)
-    data, node = _read_yaml(path)
+    data, node = read_yaml(path)
     if not isinstance(data, dict):
         raise CaseError(f"{path}: a case file is a YAML mapping with keys {', '.join(Case.model_fields)}")
     for key, value in (overrides or {}).items():
-        _set_path(data, key.split("."), value)
+        set_path(data, key.split("."), value)
     case = case_from_dict(data, str(path), node)
     case._origin = (str(path), node)
     return case

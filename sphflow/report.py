@@ -52,7 +52,8 @@ from scipy.optimize import brentq
 from . import budget as energy
 from .errors import CaseError
 from .atomic import write_atomic
-from .runner import Manifest, combine
+from .sweep.combine import combine
+from .sweep.manifest import Manifest
 
 RESOLUTION_KEY = "discretization.resolution"
 ASSUMED_ORDER = 2.0  # Richardson order when the three finest runs give none

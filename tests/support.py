@@ -56,7 +56,8 @@ def signal_after_frames(args, part: Path, frames: int, sig) -> int:
 def small_sweep(folder: Path, base: str, body: str):
     """Run the sweep ``base:`` (a case file of the repository) plus ``body`` in ``folder``; every
     run must complete. Returns (output folder, manifest)."""
-    from sphflow.runner import load_sweep, run_sweep
+    from sphflow.sweep.executors import run_sweep
+    from sphflow.sweep.spec import load_sweep
 
     spec = folder / "sweep.yaml"
     spec.write_text(f"base: {Path(__file__).resolve().parents[1] / base}\n{body}")

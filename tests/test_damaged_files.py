@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 from sphflow.checkpoint import Checkpoint, CheckpointDamaged
 from sphflow.cli_runner import report, sweep
-from sphflow.runner import Manifest
+from sphflow.sweep.manifest import Manifest
 from support import SPHFLOW
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -14,7 +14,8 @@ import pytest
 from typer.testing import CliRunner
 
 from sphflow.cli import app
-from sphflow.runner import Manifest, load_sweep
+from sphflow.sweep.manifest import Manifest
+from sphflow.sweep.spec import load_sweep
 from support import SPHFLOW
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -84,7 +84,7 @@ def test_a_second_run_on_the_same_dataset_is_refused_and_the_first_completes(tmp
 def test_a_sweep_leaves_a_dataset_another_run_writes_alone(tmp_path):
     """The sweep's executor removes a run's old files only under the dataset lock: with a run
     holding it, the sweep run fails with the reason and the files stay."""
-    from sphflow.runner import Job, execute
+    from sphflow.sweep.child import Job, execute
 
     dataset = tmp_path / "abc.nc"
     dataset.write_bytes(b"being written")

@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from sphflow.report import _markdown, _panels, make_report, summarise
-from sphflow.runner import combine
+from sphflow.sweep.combine import combine
 from support import small_sweep
 
 T_END = 0.1

@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 
 from sphflow.report import _markdown, summarise
-from sphflow.runner import combine
+from sphflow.sweep.combine import combine
 from support import small_sweep
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -17,9 +17,11 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from sphflow.checkpoint import checkpoint_path
-from sphflow.cli_runner import status, sweep
+from sphflow.cli_runner import status, status_table, sweep
 from sphflow.report import pareto_front, richardson
-from sphflow.runner import Manifest, load_sweep, run_sweep, status_table
+from sphflow.sweep.executors import run_sweep
+from sphflow.sweep.manifest import Manifest
+from sphflow.sweep.spec import load_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "cases/sweeps/stretch_tiny.yaml"
@@ -62,7 +64,7 @@ def test_local_pool_and_dask_give_the_same_combined_dataset(tmp_path):
 
 def test_a_killed_sweep_resumes_without_redoing_completed_runs(tmp_path):
     out = tmp_path / "sweep"
-    script = ("import sys; from sphflow.runner import load_sweep, run_sweep; "
+    script = ("import sys; from sphflow.sweep.spec import load_sweep; from sphflow.sweep.executors import run_sweep; "
               "run_sweep(load_sweep(sys.argv[1]), sys.argv[2], workers=1)")
     proc = subprocess.Popen([sys.executable, "-c", script, str(TINY), str(out)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -169,8 +171,8 @@ def test_a_worker_that_dies_fails_only_its_run_which_resume_continues(tmp_path):
             "grid:\n  physics.viscous: [monaghan_gingold, morris]\n  discretization.resolution: [8]\n")
     out = tmp_path / "sweep"
     proc = subprocess.Popen([sys.executable, "-c",
-                             "import sys; from sphflow.runner import load_sweep, run_sweep; "
-                             "run_sweep(load_sweep(sys.argv[1]), sys.argv[2], workers=1)",
+                             "import sys; from sphflow.sweep.spec import load_sweep; "
+                             "from sphflow.sweep.executors import run_sweep; run_sweep(load_sweep(sys.argv[1]), sys.argv[2], workers=1)",
                              str(sweep_file(tmp_path, body)), str(out)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline, victim = time.time() + 300, None

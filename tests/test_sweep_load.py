@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-from sphflow.runner import load_sweep, run_sweep
+from sphflow.sweep.executors import run_sweep
+from sphflow.sweep.spec import load_sweep
 from support import SPHFLOW
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -13,7 +13,7 @@ import yaml
 
 from sphflow.errors import EXIT
 from sphflow.outcome import OUTCOME_ENV, outcome_path, read_outcome
-from sphflow.runner import Job, _outcome, execute
+from sphflow.sweep.child import Job, _outcome, execute
 from support import SPHFLOW, frames_written
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -91,6 +91,7 @@ def test_a_child_that_left_no_record_is_said_to_be_killed_or_cut_short(tmp_path)
     killed = job(tmp_path, "killed")
     assert _outcome(killed, -signal.SIGKILL) == (
         "failed", "sphflow run was killed by SIGKILL before it recorded an outcome; see the log")
-    assert _outcome(killed, 1) == ("failed", "sphflow run exited with status 1 without recording an outcome; see the log")
+    assert _outcome(killed, 1) == (
+        "failed", "sphflow run exited with status 1 without recording an outcome; see the log")
     stale = write_record(tmp_path, "stale", status="completed", message="", exit_code=0, t=1.0, steps=3)
     assert _outcome(stale, -signal.SIGKILL)[1].startswith("sphflow run was killed by SIGKILL")
