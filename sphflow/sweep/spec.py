@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from pydantic import BaseModel, ConfigDict
 
 from ..compose import Model, compose
 from ..config import Case, case_from_dict, read_yaml, set_path
@@ -69,6 +70,52 @@ class Sweep:
     runs: list[Run]
 
 
+class SweepFile(BaseModel):
+    """What a sweep file says, beside the case model it starts from (:class:`sphflow.config.Case`):
+    the base case file, the overrides of every run (``set``) and the axes (each ``grid`` key, each
+    ``zip`` group). :meth:`read` checks the file so that every message names it and the key, as
+    the case's own messages do."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    path: Path
+    base: Path  # the case file, resolved against the sweep file's folder
+    overrides: dict[str, Any]
+    axes: list[Axis]
+
+    @classmethod
+    def read(cls, path: Path) -> SweepFile:
+        data = _sweep_mapping(path)
+        overrides = _mapping(path, "set", data.get("set") or {})
+        axes = _axes(path, data)
+        _check_names(path, overrides, axes)
+        return cls(path=path, base=_base_file(path, data["base"]), overrides=overrides, axes=axes)
+
+    @property
+    def size(self) -> int:
+        """How many runs the grid holds."""
+        return math.prod(len(axis) for axis in self.axes)
+
+    def base_case(self) -> dict:
+        """The base case file's mapping, before any override."""
+        try:
+            data, _ = read_yaml(self.base)
+        except CaseError as exc:
+            raise CaseError(f"{self.path}: key 'base': {exc}") from None
+        if not isinstance(data, dict):
+            raise CaseError(f"{self.base}: a case file is a YAML mapping with keys {', '.join(Case.model_fields)}")
+        if "base" in data and set(data) <= set(SWEEP_KEYS):
+            raise CaseError(f"{self.path}: key 'base': {self.base} is a sweep file, not a case file; name the case "
+                            f"file it starts from (its own base: {data['base']})")
+        return data
+
+    def runs(self) -> list[Run]:
+        """Every run, resolved, composed and named, in grid order (the last axis fastest)."""
+        base = self.base_case()
+        return [_run(self.path, base, self.overrides, self.axes, index)
+                for index in itertools.product(*(range(len(axis)) for axis in self.axes))]
+
+
 def load_sweep(path: str | Path, max_runs: int | None = None) -> Sweep:
     """Read a sweep file and resolve, validate and name every run; raises CaseError.
 
@@ -76,28 +123,13 @@ def load_sweep(path: str | Path, max_runs: int | None = None) -> Sweep:
     first run starts rather than after hours of the others. A grid of more than ``max_runs``
     runs is refused before that (composing 10,000 runs takes minutes)."""
     path = Path(path)
-    data = _sweep_mapping(path)
-    base = _base_file(path, data["base"])
-    overrides = _mapping(path, "set", data.get("set") or {})
-    axes = _axes(path, data)
-    _check_names(path, overrides, axes)
-    size = math.prod(len(axis) for axis in axes)
-    if max_runs is not None and size > max_runs:
-        raise CaseError(f"{path}: the grid has {size} runs, more than {max_runs}, each a `sphflow run` process of "
-                        "its own; check the grid, then give --yes to start them all")
-    try:
-        base_data, _ = read_yaml(base)
-    except CaseError as exc:
-        raise CaseError(f"{path}: key 'base': {exc}") from None
-    if not isinstance(base_data, dict):
-        raise CaseError(f"{base}: a case file is a YAML mapping with keys {', '.join(Case.model_fields)}")
-    if "base" in base_data and set(base_data) <= set(SWEEP_KEYS):
-        raise CaseError(f"{path}: key 'base': {base} is a sweep file, not a case file; name the case file it "
-                        f"starts from (its own base: {base_data['base']})")
-    runs = [_run(path, base_data, overrides, axes, index)
-            for index in itertools.product(*(range(len(axis)) for axis in axes))]
+    spec = SweepFile.read(path)
+    if max_runs is not None and spec.size > max_runs:
+        raise CaseError(f"{path}: the grid has {spec.size} runs, more than {max_runs}, each a `sphflow run` process "
+                        "of its own; check the grid, then give --yes to start them all")
+    runs = spec.runs()
     _check_distinct(path, runs)
-    return Sweep(path, axes, runs)
+    return Sweep(path, spec.axes, runs)
 
 
 def _sweep_mapping(path: Path) -> dict:
