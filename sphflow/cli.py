@@ -191,6 +191,10 @@ def validate(case_file: Path = typer.Argument(..., help="case YAML file"), sets:
     table.add_row("particles", f"{len(init.x)} in {model.dim}D{walls}, dx = {model.dx:.4g}, h = {model.h:.4g}")
     for name, value in limits.items():
         table.add_row(f"dt limit: {name}", f"{value:.4g} s" + ("  [bold](binds)[/]" if name == binding else ""))
+    euler = model.viscous_step()
+    if euler is not None and "viscous" not in limits:  # a super-stepping integrator lifted it
+        table.add_row("viscous step", f"super-stepped ({model.integrator.name}): dt = {limits[binding] / euler:.3g} x "
+                                      f"its forward-Euler limit {euler:.4g} s")
     table.add_row("steps to t_end", f"about {int(np.ceil(case.time.t_end / limits[binding]))}")
     table.add_row("memory", f"about {model.memory_estimate() / 2**20:.1f} MiB of particle arrays")
     out.print(table)

@@ -57,6 +57,14 @@ def test_validate_prints_the_composed_model():
         assert words in out
 
 
+def test_validate_shows_a_super_stepped_viscous_term():
+    """kdk_rkl2 leaves the viscous limit out of dt: validate says what it super-steps instead."""
+    res = sphflow("validate", CASE, "--set", "time.integrator=kdk_rkl2", "--set", "discretization.resolution=160")
+    assert res.returncode == 0, res.stderr
+    assert "dt limit: viscous" not in res.stdout
+    assert "super-stepped (kdk_rkl2)" in res.stdout and "forward-Euler" in res.stdout
+
+
 def test_plugins_lists_every_group_with_its_distribution():
     res = sphflow("plugins")
     assert res.returncode == 0
