@@ -20,7 +20,7 @@ from . import cli_analysis, cli_outputs, cli_reference, cli_runner, registry
 from .compose import Model, compose
 from .config import Case, load_case, parse_overrides
 from .console import SHOW_TRACEBACK, bad_input, err, fail, internal_error, out, output_failed
-from .errors import EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
+from .errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Plugin-based SPH for viscous free-surface flows.")
@@ -86,11 +86,11 @@ def run(
         except Interrupted as exc:
             err.print(f"[red]interrupted[/]: {exc}", soft_wrap=True)
             raise typer.Exit(INTERRUPTED_EXIT) from None
-    style = "green" if result.status == "completed" else "red"
+    style = "green" if result.status == COMPLETED else "red"
     err.print(f"[{style}]{result.status}[/]: {result.message}; {result.n_particles} particles, "
               f"{result.wall_time_s:.1f} s wall, {result.rhs_evaluations} right-hand sides", soft_wrap=True)
     print(result.path, flush=True)
-    if result.status == "completed":
+    if result.status == COMPLETED:
         _reference_line(result.path)
     raise typer.Exit(EXIT[result.status])
 

@@ -14,7 +14,7 @@ import netCDF4
 import numpy as np
 
 from .atomic import move_into_place
-from .errors import CaseError
+from .errors import RUNNING, CaseError
 from .plugin import Variable
 
 PARTICLE_DIM = "particle"  # the dimension of every per-particle variable (snapshots, set flags)
@@ -44,7 +44,7 @@ class Recorder:
             if not self.part.exists():
                 os.replace(self.path, self.part)
             self.ds = _reopen(self.part, attrs["case"])
-            self._set_attrs({"status": "running"})
+            self._set_attrs({"status": RUNNING})
             return
         self.ds = netCDF4.Dataset(self.part, "w", format="NETCDF4")
         self.ds.createDimension("time", None)
@@ -77,7 +77,7 @@ class Recorder:
                 nc.long_name = "free surface as particle shifting detected it (kernel sum below its threshold)"
                 nc.flag_values = np.arange(3, dtype=np.int8)
                 nc.flag_meanings = "inside near_surface on_surface"
-        self._set_attrs({**attrs, "status": "running"})
+        self._set_attrs({**attrs, "status": RUNNING})
         self.ds.sync()
 
     def _axis(self, name: str, values: np.ndarray) -> None:

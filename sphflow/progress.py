@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 from .atomic import replacing
+from .errors import RUNNING
 
 SUFFIX = ".progress.json"
 
@@ -72,6 +73,6 @@ def describe(record: dict, alive: bool) -> str:
     share = f" ({100.0 * record['t'] / record['t_end']:.0f}%)" if record["t_end"] > 0 else ""
     line = (f"{record['status']}: t = {record['t']:.6g} / {record['t_end']:.6g} s{share}, step {record['step']}, "
             f"{record['frames']} frame{'s' * (record['frames'] != 1)} in {record.get('dataset', '?')}")
-    if record["status"] == "running" and not alive:
+    if record["status"] == RUNNING and not alive:
         line += "; no run holds its lock: it stopped without finishing (killed?), continue it with --resume"
     return line

@@ -50,7 +50,7 @@ from rich.table import Table
 from scipy.optimize import brentq
 
 from . import budget as energy
-from .errors import CaseError
+from .errors import COMPLETED, CaseError
 from .atomic import write_atomic
 from .sweep.combine import combine
 from .sweep.manifest import Manifest
@@ -215,7 +215,7 @@ def _formulation(label: str, sub: xr.Dataset, res: str | None) -> Formulation:
         error_end, how = scene_gap
     else:
         ek = sub.kinetic_energy.isel(time=-1).values
-        reference, how = _kinetic_energy_reference(r, ek, np.isfinite(ek) & np.isfinite(r) & (status == "completed"))
+        reference, how = _kinetic_energy_reference(r, ek, np.isfinite(ek) & np.isfinite(r) & (status == COMPLETED))
         error_end = ek / reference - 1.0
     return Formulation(
         label=label, resolution=r, status=status,
@@ -287,7 +287,7 @@ class FrontRow:
 def cheapest_within(f: Formulation, target: float) -> FrontRow:
     """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| is at most ``target``."""
     gaps = f.recorded[GAP].largest
-    meets = np.flatnonzero((f.status == "completed") & (gaps <= target) & np.isfinite(f.particle_rhs))
+    meets = np.flatnonzero((f.status == COMPLETED) & (gaps <= target) & np.isfinite(f.particle_rhs))
     if not len(meets):
         return FrontRow(target, f.label, "", math.nan, math.nan, math.nan, math.nan)
     i = min(meets, key=lambda j: (f.particle_rhs[j], gaps[j]))
@@ -408,7 +408,7 @@ def budgets(out: Path) -> list[tuple[str, energy.Budget]]:
     found = []
     for record in Manifest.load(out).runs.values():
         path = out / "runs" / f"{record.id}.nc"
-        if record.status != "completed" or not path.exists():
+        if record.status != COMPLETED or not path.exists():
             continue
         with xr.open_dataset(path) as ds:
             if all(name in ds for name in energy.NEEDED):
@@ -521,7 +521,7 @@ def _plot_front(formulations: list[Formulation], path: Path) -> None:
     fig, (ax,) = _figure(size=(7.0, 5.0 + 0.3 * len(formulations)))
     for f in formulations:
         gap, cost = f.recorded[GAP].largest, f.particle_rhs
-        ok = (f.status == "completed") & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
+        ok = (f.status == COMPLETED) & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
         (points,) = ax.loglog(gap[ok], cost[ok], "o", label=textwrap.fill(f.label, 100))
         _annotate_resolutions(ax, gap[ok], cost[ok], f.resolution[ok])
         front = pareto_front(cost[ok], gap[ok])[::-1]  # by increasing gap

@@ -15,7 +15,7 @@ from .checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_s
 from .compose import Model, compose
 from .config import Case
 from .console import SHOW_TRACEBACK
-from .errors import FINISHED, CaseError
+from .errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, CaseError
 from .outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, free_bytes, lock_path, refuse_folders,
                      usable_folder)
 from .output import Recorder, part_path, run_state
@@ -108,7 +108,7 @@ def _unfinished(case: Case, dataset: Path) -> str | None:
         return None
     whose = ("this case" if case_yaml == case.to_yaml()
              else "another case (its own case file and --set options resume it)")
-    how = "left by a killed run" if status == "running" else f"status {status}"
+    how = "left by a killed run" if status == RUNNING else f"status {status}"
     return (f"{source} ({how}) and its checkpoint {ckpt} (t = {checkpoint.t:.6g} s) hold an unfinished run "
             f"of {whose}")
 
@@ -228,7 +228,7 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
             raise OutputFailed(recorder.part, str(exc), index, frame.t) from None
         progress["frames"] = index + 1
         try:
-            progress_file.write("running", frame.t, progress["steps"], index + 1, recorder.part)
+            progress_file.write(RUNNING, frame.t, progress["steps"], index + 1, recorder.part)
         except OSError as exc:
             raise OutputFailed(progress_file.path, exc.strerror or str(exc), index + 1, frame.t) from None
 
@@ -242,7 +242,7 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
     except Exception as exc:  # a bug in sphflow or a plugin: the dataset ends as failed, with its frames
         if os.environ.get(SHOW_TRACEBACK) == "1":
             traceback.print_exc()
-        outcome = Outcome("failed", f"internal error at t = {progress['t']:.6g} s, {type(exc).__name__}: {exc} (a bug "
+        outcome = Outcome(FAILED, f"internal error at t = {progress['t']:.6g} s, {type(exc).__name__}: {exc} (a bug "
                                     f"in sphflow or a plugin; {SHOW_TRACEBACK}=1 shows the traceback); the frames "
                                     "before are kept", progress["t"], progress["steps"])
     wall = earlier + time.perf_counter() - start
@@ -253,9 +253,9 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
         recorder.abandon()
         message = (f"{recorder.part}: the dataset could not be finished ({exc}); every frame is kept in it; "
                    "free space, then run the same command with --resume")
-        return RunResult(recorder.part, "io_error", message, wall, outcome.steps, sim.rhs_fn.evaluations, P.n,
+        return RunResult(recorder.part, IO_FAILED, message, wall, outcome.steps, sim.rhs_fn.evaluations, P.n,
                          outcome.t)
-    if outcome.status == "completed":
+    if outcome.status == COMPLETED:
         ckpt.unlink(missing_ok=True)
     _final_progress(progress_file, outcome.status, outcome.t, outcome.steps, progress["frames"], path)
     return RunResult(path, outcome.status, outcome.message + placed, wall, outcome.steps, sim.rhs_fn.evaluations, P.n,
@@ -275,7 +275,7 @@ def _finish(recorder: Recorder, status: str, attrs: dict) -> tuple[Path, str]:
     there from before: that one stays (a rerun that goes bad must not cost a finished dataset),
     and this run's frames stay in the ``.part``, which --resume goes on with. Returns (path, what
     the message adds)."""
-    keep_earlier = status != "completed" and recorder.path.exists()
+    keep_earlier = status != COMPLETED and recorder.path.exists()
     path = recorder.finish(status, attrs, into_place=not keep_earlier)
     return path, (f"; {recorder.path} from before is kept, this run's frames are in {path}" if keep_earlier else "")
 
@@ -313,8 +313,8 @@ def _stop_on_io_error(failure: OutputFailed, recorder: Recorder, saved: Checkpoi
             "the same command with --resume" if saved else "free space, then run the same command again")
     message = f"frame {frame} (t = {failure.t:.6g} s) could not be written ({failure}); {kept}, {then}"
     try:
-        path, placed = _finish(recorder, "io_error", _final_attrs(message, wall, sim, steps, failure.t, earlier_builds))
+        path, placed = _finish(recorder, IO_FAILED, _final_attrs(message, wall, sim, steps, failure.t, earlier_builds))
     except (OSError, RuntimeError):
         path, placed = recorder.abandon(), ""
-    return RunResult(path, "io_error", message + placed, wall, steps, sim.rhs_fn.evaluations, sim.particles.n,
+    return RunResult(path, IO_FAILED, message + placed, wall, steps, sim.rhs_fn.evaluations, sim.particles.n,
                      failure.t)
