@@ -11,6 +11,10 @@
 # time-step limit that does not bind); delta-SPH: Antuono's diffusion, delta 0.1. Of the knobs tried
 # at H/dx 20 and 40 (docs/validation/dam_break.md) this is the one that runs to T = 8: alpha = 0.02
 # (Marrone et al. 2011) diverges at T = 6.8 at H/dx 40, free-slip walls at T = 4.2-5.3.
+# NOT REPRODUCED as shipped: the impact comes 30% late and the plateau after it is half of Buchner's
+# (the no-slip walls' artificial viscosity acts as a floor friction that takes 36% of the potential
+# energy released; free-slip walls arrive on time but let particles through: docs/validation/
+# dam_break.md, "the wall defect"). The case is here to measure that, not as a validated result.
 # Measured (H/dx 40, this file; impact_probe, Buchner's sensor P1 at 160 mm on the far wall):
 # impact time (p / (rho g H) reaching 0.1) T = 3.22 against Buchner's 2.48; peak 0.59 (0.69);
 # plateau (mean over T = 3.5-5) 0.26 (0.54); H/dx 20: 3.43, 4.50 (a sampled spike), 0.17. The far
