@@ -221,10 +221,15 @@ def _physical_memory() -> int | None:
         return None
 
 
+def layers_for(support: float, h: float, dx: float) -> int:
+    """Layers of wall particles that fill a kernel support of ``support`` h beyond a wall."""
+    return math.ceil(support * h / dx - 1e-9)
+
+
 def _min_resolution(model: Model, ratio: float) -> int | None:
     """The smallest resolution whose particles pass MIN_KERNEL_SUM (None beyond 1e5 particles or 1000)."""
     kernel = model.kernel.plugin
-    layers = {"wall_layers": math.ceil(kernel.support * ratio - 1e-9)} if hasattr(model.scene, "wall_layers") else {}
+    layers = {"wall_layers": layers_for(kernel.support, ratio, 1.0)} if hasattr(model.scene, "wall_layers") else {}
     for res in range(1, 1001):
         n = int(model.scene.n_particles(model.case.scene.opts, res, **layers))
         if n > 100_000:

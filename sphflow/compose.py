@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass, field
 
 from . import registry
-from .checks import MAX_PARTICLES, VERLET_SKIN, ball_volume, check, h_over_dx, refuse
+from .checks import MAX_PARTICLES, VERLET_SKIN, ball_volume, check, h_over_dx, layers_for, refuse
 from .config import Case, PluginChoice
 from .plugin import Domain, OperatorContext, SceneContext, energy_partners
 from .scheme import Chosen, Scheme, default_term
@@ -171,11 +171,6 @@ class Model:
     def neighbour_list_bytes(self) -> float:
         """The int32 Verlet list, allocated 1.2 times the candidates (neighbors.py)."""
         return 4.0 * 1.2 * self.n_particles * self.neighbours_per_particle()
-
-
-def layers_for(support: float, h: float, dx: float) -> int:
-    """Layers of wall particles that fill a kernel support of ``support`` h beyond a wall."""
-    return math.ceil(support * h / dx - 1e-9)
 
 
 def _scene_numbers(scene, case: Case, kernel: Chosen) -> tuple[int, float, int]:
