@@ -60,7 +60,7 @@ def run(tree: Path | None, case: str, sets: list[str], out: Path) -> Path:
     env = dict(os.environ)
     if tree is not None:
         env["PYTHONPATH"] = os.pathsep.join([str(tree), str(tree / "plugins"), env.get("PYTHONPATH", "")])
-    args = [sys.executable, "-c", "from sphflow.cli import main; main()", "run", str((tree or HERE) / case), "--out",
+    args = [sys.executable, "-m", "sphflow", "run", str((tree or HERE) / case), "--out",
             str(out), "--set", "name=cmp"]
     for s in sets:
         args += ["--set", s]

@@ -24,10 +24,10 @@ import numpy as np
 import xarray as xr
 from scipy.spatial import cKDTree
 
-from sphflow.compose import compose
-from sphflow.config import load_case
-from sphflow.shifting import FREE_SURFACE_SUM
-from sphflow.simulation import Simulation
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
+from sphflow.loop.shifting import FREE_SURFACE_SUM
+from sphflow.run.simulation import Simulation
 
 
 def initial_depth(scene: str, x0: np.ndarray, opts, dx: float) -> np.ndarray:

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from sphflow import codegen
-from sphflow.compose import compose
-from sphflow.config import load_case, parse_overrides
-from sphflow.simulation import Simulation
+from sphflow.loop import codegen
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case, parse_overrides
+from sphflow.run.simulation import Simulation
 
 
 class _Template:

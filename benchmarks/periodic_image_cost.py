@@ -37,10 +37,10 @@ def main() -> None:
     os.environ["NUMBA_NUM_THREADS"] = str(args.threads)  # before numba starts its threads
     import numba
 
-    from sphflow.compose import compose
-    from sphflow.config import load_case
-    from sphflow.rhs import RightHandSide
-    from sphflow.simulation import Simulation
+    from sphflow.model.compose import compose
+    from sphflow.case.config import load_case
+    from sphflow.loop.rhs import RightHandSide
+    from sphflow.run.simulation import Simulation
 
     numba.set_num_threads(args.threads)
     print(f"{args.threads} thread(s), fastest of {args.repeats}\n")

@@ -52,8 +52,8 @@ def main():
 
     import numba
 
-    from sphflow import registry
-    from sphflow.rhs import Physics, RightHandSide
+    from sphflow.model import registry
+    from sphflow.loop.rhs import Physics, RightHandSide
 
     numba.set_num_threads(a.threads)
     x, dx = jittered_lattice(a.n)

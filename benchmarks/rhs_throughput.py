@@ -45,7 +45,7 @@ def measure(n_target, threads, repeats):
     """One (N, threads) point, run in this process."""
     import numba
 
-    from sphflow.rhs import Physics, evaluate
+    from sphflow.loop.rhs import Physics, evaluate
 
     numba.set_num_threads(threads)
     x, dx = jittered_lattice(n_target)
@@ -86,9 +86,9 @@ def bare_steps(n_target, threads, steps=20):
     integrator steps at a fixed dt (no dt control, health checks or output)."""
     import numba
 
-    from sphflow.compose import compose
-    from sphflow.config import load_case
-    from sphflow.simulation import Simulation
+    from sphflow.model.compose import compose
+    from sphflow.case.config import load_case
+    from sphflow.run.simulation import Simulation
 
     numba.set_num_threads(threads)
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "stretch.yaml",

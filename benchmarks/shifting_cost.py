@@ -11,9 +11,9 @@ from __future__ import annotations
 import argparse
 import time
 
-from sphflow.compose import compose
-from sphflow.config import load_case
-from sphflow.simulation import Simulation
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
+from sphflow.run.simulation import Simulation
 
 
 def fastest(call, repeats: int) -> float:

@@ -18,10 +18,10 @@ import yaml
 
 os.environ["NUMBA_NUM_THREADS"] = "1"  # before anything imports numba; inherited by every run
 
-from sphflow.compose import compose  # noqa: E402
+from sphflow.model.compose import compose  # noqa: E402
 from sphflow.sweep.executors import run_sweep  # noqa: E402
 from sphflow.sweep.spec import Sweep, load_sweep  # noqa: E402
-from sphflow.simulation import warm_up  # noqa: E402
+from sphflow.run.simulation import warm_up  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,3 +1,3 @@
-from .stopping import main
+from .run.stopping import main
 
 main()

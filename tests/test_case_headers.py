@@ -62,8 +62,8 @@ def reference_kinetic_energy_error(case, ds, t):
     the ``reference`` diagnostic records (kinetic_energy_gap), for the cases of the stability
     matrix, which do not record it (their cells leave Re = 20, where the continuum solution of the
     square does not exist)."""
-    from sphflow.compose import compose
-    from sphflow.config import load_case
+    from sphflow.model.compose import compose
+    from sphflow.case.config import load_case
     from sphflow_std.diagnostics.reference import kinetic_energy_gap
 
     model = compose(load_case(str(case)))
@@ -99,8 +99,8 @@ def recorded(case, ds, name, t):
 
 def recordable(case: Path) -> set[str]:
     """The variables the case's diagnostics record, and the DERIVED measures."""
-    from sphflow.compose import compose
-    from sphflow.config import load_case
+    from sphflow.model.compose import compose
+    from sphflow.case.config import load_case
 
     model = compose(load_case(str(case)))
     return set(DERIVED).union(*(d.plugin.variables(model.dim, d.opts) for d in model.diagnostics))

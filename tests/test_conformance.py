@@ -13,9 +13,10 @@ import pytest
 from pydantic import ValidationError
 
 import broken_plugins
-from sphflow import registry, testing
+from sphflow.model import registry
+from sphflow import testing
 from sphflow.plugin import OperatorContext
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 from sphflow_std.viscous import artificial, espanol_revenga
 
 
@@ -79,7 +80,7 @@ def test_every_wall_handler_conforms_with_a_viscous_term(name, options):
 
 
 def test_a_loop_that_drops_the_walls_viscous_pairs_fails_the_couette_check(monkeypatch):
-    from sphflow.scheme import Scheme
+    from sphflow.loop.scheme import Scheme
 
     loop_spec = Scheme.loop_spec
     monkeypatch.setattr(Scheme, "loop_spec", lambda self, dim: dataclasses.replace(loop_spec(self, dim), no_slip=False))

@@ -4,7 +4,7 @@ import pytest
 from scipy.fft import dstn, idstn
 
 from sphflow.plugin import Frame, SceneContext
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 from sphflow_std.scenes.cube_patch import SCENE
 from sphflow_std.scenes.cube_pressure import initial_pressure, series_parts
 
@@ -172,9 +172,9 @@ def test_theoretical_dissipation_rates_on_the_linear_field():
 def test_case_file_gives_the_same_initial_power():
     """cases/stretch_cube.yaml through the registry and Simulation gives the P_V(0) of the
     scene evaluated directly (L/dx = 20, MG): the same numbers by two paths, to round-off."""
-    from sphflow.compose import compose
-    from sphflow.config import load_case
-    from sphflow.simulation import Simulation
+    from sphflow.model.compose import compose
+    from sphflow.case.config import load_case
+    from sphflow.run.simulation import Simulation
 
     sim = Simulation(compose(load_case(CASE, {})))
     frame = sim.frame(0.0)

@@ -18,7 +18,7 @@ it is off. What holds: the budget closes, and no fluid particle gets among the w
 """
 import pytest
 
-from sphflow.budget import budget
+from sphflow.energy.budget import budget
 from sphflow_std.diagnostics.dam_break_impact import impact_figures
 from sphflow_std.scenes.dam_break import impact_reference
 from support import run_dataset

@@ -14,8 +14,8 @@ import typer
 import xarray as xr
 from typer.testing import CliRunner
 
-from sphflow.checkpoint import Checkpoint, CheckpointDamaged
-from sphflow.cli_runner import report, sweep
+from sphflow.io.checkpoint import Checkpoint, CheckpointDamaged
+from sphflow.cli.runner import report, sweep
 from sphflow.sweep.manifest import Manifest
 from support import SPHFLOW
 

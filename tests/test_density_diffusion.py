@@ -6,7 +6,7 @@ and only at second order inside (through the volumes m / rho_j, which vary with 
 import numpy as np
 import pytest
 
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 from support import lattice
 
 DX, RHO0, C0, DELTA = 0.05, 1000.0, 10.0, 0.1

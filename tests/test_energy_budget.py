@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.budget import budget, integrate
-from sphflow.rate_integrals import RateIntegrals, weights
+from sphflow.energy.budget import budget, integrate
+from sphflow.energy.rate_integrals import RateIntegrals, weights
 from support import sphflow
 from test_run_endings import killed_and_resumed
 

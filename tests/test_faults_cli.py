@@ -12,8 +12,8 @@ import xarray as xr
 from typer.testing import CliRunner
 
 import broken_plugins
-from sphflow import registry
-from sphflow.cli import app
+from sphflow.model import registry
+from sphflow.cli.app import app
 from test_output_faults import _read_only_folder
 from test_registry import distribution, listed, on_path, sphflow  # noqa: F401 (on_path: a fixture)
 

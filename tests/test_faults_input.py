@@ -101,8 +101,8 @@ def test_the_console_script_installs_the_stop_handlers_before_any_slow_import():
     from importlib.metadata import entry_points
 
     (script,) = entry_points(group="console_scripts", name="sphflow")
-    assert script.value == "sphflow.stopping:main"
-    probe = "import sys, sphflow.stopping as s; print(sorted(m for m in ('numpy', 'numba', 'typer', 'pydantic') " \
+    assert script.value == "sphflow.run.stopping:main"
+    probe = "import sys, sphflow.run.stopping as s; print(sorted(m for m in ('numpy', 'numba', 'typer', 'pydantic') " \
             "if m in sys.modules), [x.name for x in s.SIGNALS])"
     res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
     assert res.stdout.split("]", 1)[0] == "[" and "SIGHUP" in res.stdout and "SIGTERM" in res.stdout, res
@@ -134,8 +134,8 @@ def test_sigterm_the_moment_it_is_caught_ends_as_interrupted_with_nothing_half_w
 
 # -- 4. a stop reaches inside a step and into the set-up --------------------------------------------
 def _model(*pairs):
-    from sphflow.compose import compose
-    from sphflow.config import load_case, parse_overrides
+    from sphflow.model.compose import compose
+    from sphflow.case.config import load_case, parse_overrides
 
     return compose(load_case(STRETCH, parse_overrides(["discretization.resolution=10", "time.t_end=0.05",
                                                        "output.every=0.01", *pairs])))
@@ -146,7 +146,7 @@ def test_a_stop_asked_during_a_step_abandons_that_step():
     step's first right-hand side has run, the run now ends before the step completes: no step
     counted, frame 0 only, and the evaluation count back to that of frame 0 (nothing of the
     abandoned step remains)."""
-    from sphflow.simulation import Simulation
+    from sphflow.run.simulation import Simulation
 
     sim = Simulation(_model())
     frames = []
@@ -156,8 +156,8 @@ def test_a_stop_asked_during_a_step_abandons_that_step():
 
 
 def test_a_stop_asked_during_set_up_ends_it_before_the_first_particle_is_built():
-    from sphflow.simulation import Simulation
-    from sphflow.stopping import Interrupted
+    from sphflow.run.simulation import Simulation
+    from sphflow.run.stopping import Interrupted
 
     with pytest.raises(Interrupted, match="before building the particles"):
         Simulation(_model(), should_stop=lambda: True)
@@ -166,8 +166,8 @@ def test_a_stop_asked_during_set_up_ends_it_before_the_first_particle_is_built()
 def test_a_run_stopped_inside_a_step_resumes_to_the_uninterrupted_result_bit_for_bit(tmp_path):
     """Stopped at the 41st poll (inside the fifth step, between right-hand sides), the run ends as
     interrupted; resumed from its last checkpoint it gives the dataset of a run never stopped."""
-    from sphflow.config import load_case, parse_overrides
-    from sphflow.runs import run_case
+    from sphflow.case.config import load_case, parse_overrides
+    from sphflow.run.runs import run_case
 
     case = load_case(STRETCH, parse_overrides(["discretization.resolution=10", "time.t_end=0.1",
                                                "output.every=0.01"]))

@@ -13,7 +13,7 @@ import pytest
 
 from typer.testing import CliRunner
 
-from sphflow.cli import app
+from sphflow.cli.app import app
 from sphflow.sweep.manifest import Manifest
 from sphflow.sweep.spec import load_sweep
 from support import SPHFLOW

@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from sphflow.analysis.profiles import continuous_profiles, discrete_profiles
 from sphflow.analysis.surface import surface_tensors
-from sphflow.cli_analysis import profile
+from sphflow.cli.analysis import profile
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 SQUARE, PATCH = CASES / "stretch.yaml", CASES / "rotating_patch.yaml"

@@ -1,8 +1,8 @@
 """discretization.h_scaling: h proportional to dx^exponent, anchored at a reference resolution."""
 import pytest
 
-from sphflow.compose import compose
-from sphflow.config import CaseError, load_case, parse_overrides
+from sphflow.model.compose import compose
+from sphflow.case.config import CaseError, load_case, parse_overrides
 
 STRETCH = "cases/stretch.yaml"
 

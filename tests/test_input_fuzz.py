@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from sphflow.cli import app
+from sphflow.cli.app import app
 from support import SPHFLOW
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -4,7 +4,7 @@ z < 2.785 (|1 - z + z^2/2 - z^3/6 + z^4/24| = 1 at z = 2.7853)."""
 import numpy as np
 import pytest
 
-from sphflow import registry
+from sphflow.model import registry
 
 REACH = {"rk4": 2.7853, "kick_drift_kick": 1.0}
 

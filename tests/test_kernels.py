@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sphflow import registry
+from sphflow.model import registry
 
 SPHERE = {1: 2.0, 2: 2.0 * math.pi, 3: 4.0 * math.pi}  # measure of the unit sphere S^(n-1)
 CASES = [(name, dim) for name in registry.names("kernel") for dim in registry.get("kernel", name).dims]

@@ -14,8 +14,8 @@ interior limits mu lap u + 2 mu grad div u (MG) and mu lap u (Morris) as h/dx gr
 import numpy as np
 import pytest
 
-from sphflow import registry
-from sphflow.rhs import Physics, evaluate
+from sphflow.model import registry
+from sphflow.loop.rhs import Physics, evaluate
 from support import lattice
 
 MU = 0.7

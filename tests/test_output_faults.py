@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.checkpoint import Checkpoint
+from sphflow.io.checkpoint import Checkpoint
 from sphflow.errors import CaseError
-from sphflow.outdir import dataset_lock
+from sphflow.io.outdir import dataset_lock
 from support import SPHFLOW, frames_written
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -99,7 +99,7 @@ def test_a_sweep_leaves_a_dataset_another_run_writes_alone(tmp_path):
 def test_a_lock_dies_with_its_process(tmp_path):
     """An OS lock, not a marker file: after its holder is killed (-9), the next run goes ahead."""
     holder = subprocess.Popen([sys.executable, "-c", "import sys, time; from pathlib import Path; "
-                               "from sphflow.outdir import dataset_lock\n"
+                               "from sphflow.io.outdir import dataset_lock\n"
                                "with dataset_lock(Path(sys.argv[1])): print('held', flush=True); time.sleep(600)",
                                str(tmp_path / "stretch.nc")], stdout=subprocess.PIPE, text=True)
     assert holder.stdout.readline().strip() == "held"

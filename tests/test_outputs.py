@@ -12,9 +12,10 @@ import xarray as xr
 import yaml
 from typer.testing import CliRunner
 
-from sphflow import cli_outputs, registry
-from sphflow.config import load_case
-from sphflow.runs import run_case
+from sphflow.cli import outputs as cli_outputs
+from sphflow.model import registry
+from sphflow.case.config import load_case
+from sphflow.run.runs import run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 app = typer.Typer()

@@ -10,9 +10,9 @@ conserve linear momentum.
 import numpy as np
 import pytest
 
-from sphflow import registry
+from sphflow.model import registry
 from sphflow.plugin import energy_partners
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 from support import lattice
 
 DX, H_OVER_DX, C0, RHO0 = 0.1, 1.5, 10.0, 1.0

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from sphflow.cli import app
+from sphflow.cli.app import app
 from test_registry import distribution, on_path  # noqa: F401 (on_path: a fixture)
 
 ROOT = Path(__file__).resolve().parents[1]

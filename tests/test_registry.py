@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 import broken_plugins
-from sphflow import registry
+from sphflow.model import registry
 from sphflow.plugin import Options
 from sphflow_std.integrators.rk4 import RK4
 from support import SPHFLOW

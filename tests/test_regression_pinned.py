@@ -13,7 +13,7 @@ import pytest
 import xarray as xr
 
 from sphflow.analysis.profiles import continuous_profiles, discrete_profiles
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 from sphflow_std.scenes.centrelines import ghia_deviation
 from sphflow_std.scenes.cube_patch import SCENE as CUBE
 from sphflow.plugin import SceneContext

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.budget import NEEDED
-from sphflow.report import make_report
+from sphflow.energy.budget import NEEDED
+from sphflow.sweep.report import make_report
 from support import small_sweep
 
 RATES = ("viscous_power_fluid", "wall_viscous_power", "wall_pressure_power", "wall_elastic_rate",

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.report import _markdown, _panels, make_report, summarise
+from sphflow.sweep.report import _markdown, _panels, make_report, summarise
 from sphflow.sweep.combine import combine
 from support import small_sweep
 

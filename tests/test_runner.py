@@ -16,9 +16,9 @@ import xarray as xr
 from rich.console import Console
 from typer.testing import CliRunner
 
-from sphflow.checkpoint import checkpoint_path
-from sphflow.cli_runner import status, status_table, sweep
-from sphflow.report import pareto_front, richardson
+from sphflow.io.checkpoint import checkpoint_path
+from sphflow.cli.runner import status, status_table, sweep
+from sphflow.sweep.report import pareto_front, richardson
 from sphflow.sweep.executors import run_sweep
 from sphflow.sweep.manifest import Manifest
 from sphflow.sweep.spec import load_sweep

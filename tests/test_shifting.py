@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.compose import compose
-from sphflow.config import load_case
-from sphflow.simulation import Simulation
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
+from sphflow.run.simulation import Simulation
 from support import SPHFLOW, signal_after_frames, sphflow
 from test_walls import refused
 

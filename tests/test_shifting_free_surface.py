@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.budget import budget
-from sphflow.compose import compose
-from sphflow.config import load_case
-from sphflow.shifting import FREE_SURFACE_SUM
-from sphflow.simulation import Simulation
+from sphflow.energy.budget import budget
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
+from sphflow.loop.shifting import FREE_SURFACE_SUM
+from sphflow.run.simulation import Simulation
 from support import sphflow
 from test_walls import refused
 

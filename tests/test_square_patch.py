@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from sphflow.compose import compose
-from sphflow.config import load_case
-from sphflow.simulation import Simulation
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
+from sphflow.run.simulation import Simulation
 from sphflow_std.scenes.square_pressure import initial_pressure
 
 CASE = "cases/stretch.yaml"

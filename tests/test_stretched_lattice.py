@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 
 MU, RHO0, C0, DX, EPS = 0.05, 1.0, 10.0, 1.0, 0.01
 SIGMA_2D = 1.0 / (math.pi * (1.0 - 10.0 * math.exp(-9.0)))  # renormalised Gaussian, support 3h

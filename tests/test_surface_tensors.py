@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sphflow import registry
+from sphflow.model import registry
 from sphflow.analysis.surface import COMPONENTS, plot_surface_tensors, surface_tensors
 
 pytestmark = pytest.mark.filterwarnings("error::scipy.integrate.IntegrationWarning")

@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from sphflow.errors import EXIT
-from sphflow.outcome import OUTCOME_ENV, outcome_path, read_outcome
+from sphflow.run.outcome import OUTCOME_ENV, outcome_path, read_outcome
 from sphflow.sweep.child import Job, _outcome, execute
 from support import SPHFLOW, frames_written
 

@@ -10,12 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from sphflow import config, registry
-from sphflow.cli_outputs import case_schema
-from sphflow.codegen import source_for
-from sphflow.compose import compose
-from sphflow.config import load_case
-from sphflow.terms import BY_KIND, TERMS
+from sphflow.case import config
+from sphflow.model import registry
+from sphflow.cli.outputs import case_schema
+from sphflow.loop.codegen import source_for
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
+from sphflow.model.terms import BY_KIND, TERMS
 
 CASE = "cases/stretch.yaml"
 

@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from sphflow.budget import budget
+from sphflow.energy.budget import budget
 from sphflow_std.diagnostics.dam_break_impact import PLATEAU_WINDOW, impact_figures
 from sphflow_std.scenes.dam_break import IMPACT_DATA_PYSPH, impact_reference
 

@@ -28,12 +28,12 @@ import numba
 import numpy as np
 import xarray as xr
 
-from sphflow import registry
-from sphflow.compose import compose
-from sphflow.config import load_case
+from sphflow.model import registry
+from sphflow.model.compose import compose
+from sphflow.case.config import load_case
 from sphflow.errors import CaseError
 from sphflow.plugin import Kernel
-from sphflow.simulation import Simulation
+from sphflow.run.simulation import Simulation
 
 COMPONENTS = ("normal", "tangential")
 ROUNDOFF = 1e-10  # surface values below this fraction of the profile's largest are zero

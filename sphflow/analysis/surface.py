@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 from scipy.integrate import quad
 
-from sphflow import registry
+from sphflow.model import registry
 from sphflow.plugin import Kernel
 
 # name: (family, i, j) with i normal and j tangential indices

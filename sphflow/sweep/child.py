@@ -18,10 +18,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..checkpoint import checkpoint_path
+from ..io.checkpoint import checkpoint_path
 from ..errors import BAD_INPUT_STATUS, FAILED, INTERRUPTED, CaseError
-from ..outcome import OUTCOME_ENV, outcome_path, read_outcome
-from ..outdir import dataset_lock
+from ..run.outcome import OUTCOME_ENV, outcome_path, read_outcome
+from ..io.outdir import dataset_lock
 
 
 TERM_GRACE_S = 10.0  # a run stopped by SIGTERM finishes its dataset within this, or is killed

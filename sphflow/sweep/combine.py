@@ -8,7 +8,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import CaseError
-from ..output import PARTICLE_DIM, write_dataset
+from ..io.output import PARTICLE_DIM, write_dataset
 from .manifest import Manifest, Record
 from .spec import COSTS, Axis, dim_name, label
 

@@ -19,7 +19,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from ..errors import FAILED, FINISHED, INTERRUPTED, CaseError
-from ..outdir import usable_folder
+from ..io.outdir import usable_folder
 from .child import PASS_ON_SIGNAL, Job, execute, pool_worker
 from .combine import combine
 from .manifest import Manifest, dataset_status, prepare
@@ -136,7 +136,7 @@ def _loop_key(model) -> tuple:
 def _warm_up(runs: list[Run]) -> None:
     """Compile (or load) each distinct pair loop once, here, so the runs load it from numba's
     disk cache instead of compiling the same code side by side."""
-    from ..simulation import warm_up  # imports numba: only when runs are about to start
+    from ..run.simulation import warm_up  # imports numba: only when runs are about to start
 
     models = {}
     for run in runs:

@@ -15,7 +15,7 @@ from typing import Any
 
 import netCDF4
 
-from ..atomic import write_atomic
+from ..io.atomic import write_atomic
 from ..errors import FINISHED, SWEEP_STATUSES, CaseError
 from .spec import Sweep
 

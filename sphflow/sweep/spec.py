@@ -20,8 +20,8 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict
 
-from ..compose import Model, compose
-from ..config import Case, case_from_dict, read_yaml, set_path
+from ..model.compose import Model, compose
+from ..case.config import Case, case_from_dict, read_yaml, set_path
 from ..errors import CaseError
 
 

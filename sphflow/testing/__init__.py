@@ -61,7 +61,7 @@ from typing import Iterable
 
 import numpy as np
 
-from .. import registry
+from ..model import registry
 from ..plugin import Kernel, OperatorContext, ViscousOperator
 from .base import Check, options_of, raise_failures, resolve
 from .boundaries import boundary_checks, check_boundary
@@ -91,7 +91,7 @@ SPHERE = {1: 2.0, 2: 2.0 * math.pi, 3: 4.0 * math.pi}  # measure of the unit sph
 
 
 def _evaluate(x, v, rho, m, dim, h, kernel_target, op_target, opts, mu=MU, rho0=RHO0, c0=C0):
-    from ..rhs import Physics, evaluate
+    from ..loop.rhs import Physics, evaluate
 
     return evaluate(x, v, rho, m, Physics(dim=dim, h=h, rho0=rho0, c0=c0, mu=mu), kernel_target, op_target, opts)
 

@@ -7,7 +7,7 @@ import sys
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from .. import registry
+from ..model import registry
 
 
 @dataclass(frozen=True)

@@ -74,8 +74,8 @@ import numpy as np
 from numba import njit
 
 from ..plugin import Boundary, Domain, EosContext, Force
-from ..rhs import Physics, RightHandSide
-from ..scheme import Chosen, Scheme, choose
+from ..loop.rhs import Physics, RightHandSide
+from ..loop.scheme import Chosen, Scheme, choose
 from .base import Check, options_of, raise_failures, resolve, verdict
 
 H, WIDTH, ROWS, G, RHO0 = 1.0, 2.0, 10, 9.81, 1000.0

@@ -10,7 +10,7 @@ if _spec:
     _layer, _frame = _spec.split(":")
     _frame = int(_frame)
     if _layer == "netcdf":
-        from sphflow import output
+        from sphflow.io import output
 
         _append = output.Recorder.append
 
@@ -22,7 +22,7 @@ if _spec:
 
         output.Recorder.append = _failing_append
     elif _layer == "checkpoint":
-        from sphflow import checkpoint
+        from sphflow.io import checkpoint
 
         _savez = checkpoint.np.savez
 

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow import registry
-from sphflow.rhs import Physics, evaluate
+from sphflow.model import registry
+from sphflow.loop.rhs import Physics, evaluate
 from sphflow_tait.pressure_gradient import PRESSURE_GRADIENT
 
 SPHFLOW = Path(sys.executable).with_name("sphflow")

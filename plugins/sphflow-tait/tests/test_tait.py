@@ -14,7 +14,7 @@ import pytest
 import xarray as xr
 from scipy.integrate import quad
 
-from sphflow import registry
+from sphflow.model import registry
 from sphflow.plugin import EosContext
 from sphflow_tait.eos import EOS, TaitOptions, density, internal_energy, parameters, pressure
 

@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sphflow import registry
+from sphflow.model import registry
 from sphflow.plugin import OperatorContext
-from sphflow.rhs import Physics, evaluate
+from sphflow.loop.rhs import Physics, evaluate
 from sphflow.testing import check_operator, operator_checks
 from sphflow_takeda.operator import OPERATOR, TakedaOptions, interior_limit
 

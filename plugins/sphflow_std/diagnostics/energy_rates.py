@@ -17,7 +17,7 @@ and ``shifting_potential_integral`` sum what the shifts changed of E_k + E_el an
 t = 0 (0 for a run without shifting).
 """
 from sphflow.plugin import BUDGET_TERMS, Options, Variable, energy_units, power_units
-from sphflow.rate_integrals import SHIFTING_TERMS
+from sphflow.energy.rate_integrals import SHIFTING_TERMS
 
 RATES = {
     "viscous_power_fluid": "viscous power of the fluid-fluid pairs",

@@ -13,7 +13,7 @@ import signal
 import sys
 from contextlib import contextmanager
 
-from .errors import INTERRUPTED_EXIT
+from ..errors import INTERRUPTED_EXIT
 
 SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 
@@ -68,7 +68,7 @@ def main() -> None:
     through the imports, until a command installs its own handling."""
     install(StopFlag(at_once=True))
     try:
-        from .cli import main as cli_main
+        from ..cli.app import main as cli_main
     except Interrupted as exc:
         sys.stderr.write(f"interrupted: {exc} during start-up; nothing was written\n")
         raise SystemExit(INTERRUPTED_EXIT) from None

@@ -14,8 +14,8 @@ import netCDF4
 import numpy as np
 
 from .atomic import move_into_place
-from .errors import RUNNING, CaseError
-from .plugin import Variable
+from ..errors import RUNNING, CaseError
+from ..plugin import Variable
 
 PARTICLE_DIM = "particle"  # the dimension of every per-particle variable (snapshots, set flags)
 SNAPSHOT_FIELDS = {

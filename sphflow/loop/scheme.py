@@ -8,8 +8,9 @@ import importlib
 from dataclasses import dataclass, field
 from typing import Any
 
-from . import codegen, registry
-from .terms import BY_KIND, loop_slots
+from . import codegen
+from ..model import registry
+from ..model.terms import BY_KIND, loop_slots
 
 
 @dataclass(frozen=True)

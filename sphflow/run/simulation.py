@@ -15,17 +15,17 @@ from typing import Callable
 
 import numpy as np
 
-from .checkpoint import Checkpoint
-from .compose import Model
-from .checks import pushed_axes
-from .errors import COMPLETED, DIVERGED, INTERRUPTED
+from ..io.checkpoint import Checkpoint
+from ..model.compose import Model
+from ..model.checks import pushed_axes
+from ..errors import COMPLETED, DIVERGED, INTERRUPTED
 from .health import Diverged, HealthMonitor
-from .neighbors import NonFinitePositions
-from .particles import Particles
-from .plugin import BUDGET_TERMS, Frame, budget_rates
-from .rate_integrals import SHIFTING_TERMS, RateIntegrals
-from .rhs import Physics, RightHandSide
-from .shifting import Shifter
+from ..loop.neighbors import NonFinitePositions
+from ..loop.particles import Particles
+from ..plugin import BUDGET_TERMS, Frame, budget_rates
+from ..energy.rate_integrals import SHIFTING_TERMS, RateIntegrals
+from ..loop.rhs import Physics, RightHandSide
+from ..loop.shifting import Shifter
 from .stopping import stop_if_asked
 
 log = logging.getLogger("sphflow.setup")  # the set-up stages, which the CLI shows on a terminal

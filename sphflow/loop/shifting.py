@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .plugin import ShiftingContext
+from ..plugin import ShiftingContext
 from .rhs import RightHandSide
 from .scheme import Chosen
 

@@ -32,7 +32,7 @@ from importlib.resources import files
 from pathlib import Path
 from types import ModuleType
 
-from .terms import loop_slots
+from ..model.terms import loop_slots
 
 _REDUCE = re.compile(r"@(sum|any)\(([^()]*(?:\([^()]*\)[^()]*)*)\)")
 _JOIN = {"sum": " + ", "any": " or "}
@@ -128,7 +128,7 @@ def source_for(spec: LoopSpec) -> str:
         imports += [f"{glob} = {alias}.{attr_name}" for glob, attr_name in names[slot].items()]
         stamps.append(_source_stamp(target))
     imports.append("# plugin sources: " + " ".join(s[:16] for s in stamps))
-    template = files("sphflow").joinpath("templates/pair_loop.py.tmpl").read_text()
+    template = files("sphflow.loop").joinpath("templates/pair_loop.py.tmpl").read_text()
     flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w,
              "DIFFUSION": spec.has("diffusion"), "GRADIENT": spec.diffusion_gradient,
              "WALLS": spec.has("wall"), "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),

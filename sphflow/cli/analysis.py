@@ -12,8 +12,8 @@ from typing import List, Optional
 import typer
 from rich.table import Table
 
-from .config import parse_overrides
-from .errors import CaseError
+from ..case.config import parse_overrides
+from ..errors import CaseError
 from .console import bad_input, out as out_console, output_failed
 
 
@@ -21,8 +21,8 @@ def budget(runs: List[Path] = typer.Argument(..., help="run datasets (.nc) that 
                                                           "and energy_rates")):
     """Where each run's kinetic and elastic energy went: the change from the first to the last frame
     against the time integrals of viscous dissipation, wall work, density diffusion and body forces."""
-    from . import budget as energy
-    from .cli_outputs import _open_run
+    from ..energy import budget as energy
+    from .outputs import _open_run
 
     for run in runs:
         ds = _open_run(run)
@@ -64,8 +64,8 @@ def profile(
     sets: Optional[List[str]] = typer.Option(None, "--set", help="override a case key: KEY=VALUE (repeatable)"),
 ):
     """<div V> along the axis to the free surface at t = 0 for a series of h, and its 1/h scaling."""
-    from .analysis.profiles import plot_profiles, profile_dataset
-    from .cli_outputs import writable_file, write_netcdf
+    from ..analysis.profiles import plot_profiles, profile_dataset
+    from .outputs import writable_file, write_netcdf
 
     writable_file("--out", out, "profile.nc")
     if plot is not None:

@@ -26,10 +26,10 @@ def stretch(
     if out_file.is_dir():
         fail(f"--out {out_file}: is a folder; give a file such as {out_file / 'stretch_continuum.nc'}")
     try:
-        from .continuum.study import convergence_study
+        from ..continuum.study import convergence_study
     except ImportError as exc:
         fail(f"the continuum solver needs scikit-fem ({exc}); install it with: pip install 'sphflow[reference]'")
-    from .continuum.stretch import Stretch
-    from .output import write_dataset
+    from ..continuum.stretch import Stretch
+    from ..io.output import write_dataset
 
     print(write_dataset(convergence_study(Stretch(), cells, dt, levels), out_file))

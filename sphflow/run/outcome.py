@@ -17,8 +17,8 @@ import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from .atomic import write_atomic
-from .errors import BAD_INPUT_STATUS, EXIT, FAILED, INTERRUPTED, CaseError
+from ..io.atomic import write_atomic
+from ..errors import BAD_INPUT_STATUS, EXIT, FAILED, INTERRUPTED, CaseError
 
 OUTCOME_ENV = "SPHFLOW_OUTCOME"  # the file the parent asks the child to write its outcome to
 

@@ -14,8 +14,8 @@ from rich.table import Table
 from rich.text import Text
 
 from .console import bad_input, err, fail, out, output_failed
-from .errors import (COMPLETED, DIVERGED, FAILED, INTERRUPTED, INTERRUPTED_EXIT, IO_FAILED, PENDING, RUNNING, CaseError,
-                     sweep_exit_code)
+from ..errors import (COMPLETED, DIVERGED, FAILED, INTERRUPTED, INTERRUPTED_EXIT, IO_FAILED, PENDING, RUNNING,
+                      CaseError, sweep_exit_code)
 
 # Above either, `sphflow sweep` asks for --yes. At the ~1.2e5 particle-steps/s one core does
 # under load (docs/performance.md), 1e10 particle-steps are a day of one core; and every run is
@@ -47,8 +47,8 @@ def sweep(
     stops the running runs, which keep their datasets and checkpoints.
     Exit status: 0 all runs completed, 3 some diverged, 4 some could not write their output
     (or the sweep its own), 1 some failed, 2 bad input, 130 interrupted."""
-    from .sweep.executors import SweepInterrupted, run_sweep
-    from .sweep.spec import load_sweep, plan
+    from ..sweep.executors import SweepInterrupted, run_sweep
+    from ..sweep.spec import load_sweep, plan
 
     with bad_input():
         runs = load_sweep(sweep_file, max_runs=None if yes else CONFIRM_RUNS)
@@ -82,8 +82,8 @@ def status(target: Path = typer.Argument(..., help="sweep folder, or a run's dat
 
 def status_table(out_dir: Path) -> Table:
     """The manifest of a sweep folder as a table: one row per run."""
-    from .sweep.manifest import Manifest
-    from .sweep.spec import label
+    from ..sweep.manifest import Manifest
+    from ..sweep.spec import label
 
     manifest = Manifest.load(Path(out_dir))
     keys = [key for axis in manifest.axes for key in axis]
@@ -97,7 +97,7 @@ def status_table(out_dir: Path) -> Table:
 
 def _run_status(target: Path) -> str:
     """One line on the run of a dataset or progress file (CaseError if there is none to read)."""
-    from .progress import SUFFIX, describe, progress_path, read_progress, writer_alive
+    from ..run.progress import SUFFIX, describe, progress_path, read_progress, writer_alive
 
     if target.name.endswith(SUFFIX):
         path = target
@@ -120,7 +120,7 @@ def report(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
 
     Writes DIR/report.md and DIR/pareto.png, and where the runs recorded a gap to the reference
     DIR/time_to_accuracy.csv and .png (the cheapest run per formulation within 10/5/2/1%); prints the tables."""
-    from .report import make_report, report_tables
+    from ..sweep.report import make_report, report_tables
 
     with bad_input():
         paths = make_report(sweep_dir)

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import codegen
 from .neighbors import NeighbourList
-from .plugin import EosContext, OperatorContext
+from ..plugin import EosContext, OperatorContext
 from .scheme import Scheme, choose
 
 

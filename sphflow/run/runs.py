@@ -10,16 +10,17 @@ from typing import Callable
 
 import numpy as np
 
-from . import __version__, registry
-from .checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_stale_temporaries
-from .compose import Model, compose
-from .config import Case
-from .console import SHOW_TRACEBACK
-from .errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, CaseError
-from .outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, free_bytes, lock_path, refuse_folders,
-                     usable_folder)
-from .output import Recorder, part_path, run_state
-from .plugin import Frame
+from .. import __version__
+from ..model import registry
+from ..io.checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_stale_temporaries
+from ..model.compose import Model, compose
+from ..case.config import Case
+from ..cli.console import SHOW_TRACEBACK
+from ..errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, CaseError
+from ..io.outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, free_bytes, lock_path, refuse_folders,
+                         usable_folder)
+from ..io.output import Recorder, part_path, run_state
+from ..plugin import Frame
 from .progress import ProgressFile, progress_path
 from .simulation import Outcome, Simulation
 

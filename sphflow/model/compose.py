@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 
 from . import registry
 from .checks import MAX_PARTICLES, VERLET_SKIN, ball_volume, check, h_over_dx, layers_for, refuse
-from .config import Case, PluginChoice
-from .plugin import Domain, OperatorContext, SceneContext, energy_partners
-from .scheme import Chosen, Scheme, default_term
+from ..case.config import Case, PluginChoice
+from ..plugin import Domain, OperatorContext, SceneContext, energy_partners
+from ..loop.scheme import Chosen, Scheme, default_term
 from .terms import loop_slots
 
 CLASSIC_VISCOUS_NUMBER = 0.125  # dt <= 0.125 h^2 / nu (Morris et al. 1997), for integrators that declare none

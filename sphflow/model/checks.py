@@ -21,14 +21,14 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from . import registry
-from .errors import CaseError
-from .particles import Particles
+from ..errors import CaseError
+from ..loop.particles import Particles
 
 if TYPE_CHECKING:
     from .compose import Model
-    from .config import Case
-    from .plugin import InitialState
-    from .shifting import Shifter
+    from ..case.config import Case
+    from ..plugin import InitialState
+    from ..loop.shifting import Shifter
 
 # At most this many time steps to t_end. With dt >= t_end / 1e9 at the start, the health check
 # of a collapsing step (dt < 1e-6 dt0, health.py) fires while dt >= 1e-15 t_end, i.e. while
@@ -85,8 +85,8 @@ class Start:
     @cached_property
     def shifter(self) -> Shifter:
         """The case's shifting pass on its own right-hand side (loads the pair loop, hence numba)."""
-        from .shifting import Shifter
-        from .simulation import right_hand_side
+        from ..loop.shifting import Shifter
+        from ..run.simulation import right_hand_side
 
         P = self.particles
         return Shifter(right_hand_side(self.model, P.n, P.n_fluid), self.model.shifting, self.model.dx)
@@ -398,7 +398,7 @@ def shifting_without_a_free_surface(model: Model, start: Start) -> None:
     law = model.shifting
     if law is None or law.plugin.free_surface(law.opts):
         return
-    from .shifting import FREE_SURFACE_SUM
+    from ..loop.shifting import FREE_SURFACE_SUM
 
     P, shifter = start.particles, start.shifter
     shifter.displacement(P.x, P.v, P.rho, P.m, 0.0)

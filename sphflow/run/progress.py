@@ -14,8 +14,8 @@ import os
 import time
 from pathlib import Path
 
-from .atomic import replacing
-from .errors import RUNNING
+from ..io.atomic import replacing
+from ..errors import RUNNING
 
 SUFFIX = ".progress.json"
 

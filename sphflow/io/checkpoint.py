@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import replacing
-from .errors import CaseError
+from ..errors import CaseError
 
 FORMAT = 3  # bump when the fields change: an older file is then refused, not misread
 _STATE = "integrator_"  # prefix of the integrator's state arrays in the file

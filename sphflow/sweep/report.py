@@ -49,11 +49,11 @@ import xarray as xr
 from rich.table import Table
 from scipy.optimize import brentq
 
-from . import budget as energy
-from .errors import COMPLETED, CaseError
-from .atomic import write_atomic
-from .sweep.combine import combine
-from .sweep.manifest import Manifest
+from ..energy import budget as energy
+from ..errors import COMPLETED, CaseError
+from ..io.atomic import write_atomic
+from .combine import combine
+from .manifest import Manifest
 
 RESOLUTION_KEY = "discretization.resolution"
 ASSUMED_ORDER = 2.0  # Richardson order when the three finest runs give none

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import typer
 
-from .atomic import move_into_place
+from ..io.atomic import move_into_place
 from .console import err, fail, output_failed
-from .terms import TERMS
+from ..model.terms import TERMS
 
 FIELDS = ("speed", "rho", "p", "vx", "vy", "vz")
 
@@ -74,7 +74,7 @@ def writable_file(option: str, path: Path, example: str) -> Path:
 def write_netcdf(ds, path: Path) -> Path:
     """:func:`sphflow.output.write_dataset`, its temporary file removed if the write fails
     part-way (a full disk: exit 4, the target as it was)."""
-    from .output import write_dataset
+    from ..io.output import write_dataset
 
     try:
         return write_dataset(ds, path)
@@ -97,7 +97,7 @@ def _snapshot_frames(run: Path, ds):
     snapshot variables are not on the dimensions a run writes them."""
     import numpy as np
 
-    from .output import PARTICLE_DIM, SNAPSHOT_FIELDS
+    from ..io.output import PARTICLE_DIM, SNAPSHOT_FIELDS
 
     if "x" not in ds:
         return []
@@ -295,7 +295,7 @@ def plot(
 def _schema_path(key: str, many: bool) -> tuple[str, ...]:
     """Where the JSON Schema of case files holds the plugin choice at a dotted case key: the
     top-level properties, or a section's definition (a list's items for a list of plugins)."""
-    from .config import Case
+    from ..case.config import Case
 
     *sections, name = key.split(".")
     path, model = ("properties",), Case
@@ -308,7 +308,7 @@ def _schema_path(key: str, many: bool) -> tuple[str, ...]:
 def _plugin_choice_schema(kind: str, defs: dict) -> dict:
     """A plugin named as in YAML: a plain name, or a mapping {name: ..., option: value, ...} whose
     options are those of the named plugin (its own options model)."""
-    from . import registry
+    from ..model import registry
 
     names = registry.names(kind)
     forms = []
@@ -337,7 +337,7 @@ def case_schema() -> dict:
     """JSON Schema of case files: ``Case.model_json_schema()`` with each plugin choice written as
     YAML allows (a name, or a mapping of the name and that plugin's options), the installed
     plugins listed."""
-    from .config import Case
+    from ..case.config import Case
 
     schema = Case.model_json_schema()
     schema["title"] = "sphflow case"

@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 from rich.table import Table
 
-from .errors import CaseError
+from ..errors import CaseError
 
 TERMS = (
     ("viscous dissipation, fluid pairs", "viscous_power_fluid"),

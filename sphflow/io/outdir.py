@@ -14,7 +14,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
-from .errors import CaseError
+from ..errors import CaseError
 
 # Free space a frame needs beyond its raw data: netCDF/HDF5 metadata, chunk indexes, the
 # final attributes; the files here grow by a few KiB of metadata per frame.

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .plugin import (Boundary, Continuity, DensityDiffusion, Diagnostic, EquationOfState, Force, Integrator, Kernel,
-                     PressureGradient, Scene, Shifting, ViscousOperator)
+from ..plugin import (Boundary, Continuity, DensityDiffusion, Diagnostic, EquationOfState, Force, Integrator, Kernel,
+                      PressureGradient, Scene, Shifting, ViscousOperator)
 
 
 @dataclass(frozen=True)

@@ -22,9 +22,9 @@ from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fi
                       model_validator)
 from pydantic_core import PydanticCustomError
 
-from . import registry
-from .errors import CaseError
-from .terms import TERMS
+from ..model import registry
+from ..errors import CaseError
+from ..model.terms import TERMS
 
 # Every physical number of a case, core or plugin option, is 0 or has a magnitude in
 # [SMALLEST, LARGEST]. float64 spans 1e-308..1e308, and the right-hand side multiplies about ten

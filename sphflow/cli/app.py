@@ -16,11 +16,12 @@ from rich import box
 from rich.markup import escape
 from rich.table import Table
 
-from . import cli_analysis, cli_outputs, cli_reference, cli_runner, registry
-from .compose import Model, compose
-from .config import Case, load_case, parse_overrides
+from . import analysis as cli_analysis, outputs as cli_outputs, reference as cli_reference, runner as cli_runner
+from ..model import registry
+from ..model.compose import Model, compose
+from ..case.config import Case, load_case, parse_overrides
 from .console import SHOW_TRACEBACK, bad_input, err, fail, internal_error, out, output_failed
-from .errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
+from ..errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Plugin-based SPH for viscous free-surface flows.")
@@ -58,14 +59,14 @@ def run(
     A dataset already there is replaced when the run ends, only by a run that completes: one that
     does not leaves it in place and keeps its own frames in OUT/<case name>.nc.part.
     With SPHFLOW_OUTCOME set, the outcome is also written there as data (sphflow.outcome)."""
-    from .outcome import OutcomeRecorder
-    from .stopping import Interrupted, stop_if_asked, stop_on_signals
+    from ..run.outcome import OutcomeRecorder
+    from ..run.stopping import Interrupted, stop_if_asked, stop_on_signals
 
     with stop_on_signals() as stop:  # before the slow imports: SIGINT, SIGTERM, SIGHUP all end as interrupted
         try:
             with bad_input(), OutcomeRecorder() as outcome:  # the recorder sees a CaseError before bad_input
-                from .outdir import OutputFailed
-                from .runs import run_case  # numba and the loop load only for a real run
+                from ..io.outdir import OutputFailed
+                from ..run.runs import run_case  # numba and the loop load only for a real run
 
                 case, _ = _composed(case_file, sets)
                 stop_if_asked(stop, "during start-up")
@@ -98,7 +99,7 @@ def run(
 def _reference_line(dataset: Path) -> None:
     """Last on stderr, where it is read first: a completed run's E_k/E_k0 beside its scene's
     reference and the gap (stdout keeps only the dataset's path, for scripts)."""
-    from .report import reference_line
+    from ..sweep.report import reference_line
 
     try:
         line = reference_line(dataset)
@@ -232,7 +233,7 @@ def analyze_surface(
     points: int = typer.Option(61, min=2, help="number of d/h values from 0 to the support"),
 ):
     """Section-IV tensors (F, G for MG; N, M for Morris) against the distance to a flat free surface."""
-    from .analysis.surface import plot_surface_tensors, surface_tensors
+    from ..analysis.surface import plot_surface_tensors, surface_tensors
 
     try:
         k = registry.get("kernel", kernel)

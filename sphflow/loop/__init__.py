@@ -1,0 +1,1 @@
+"""The right-hand side: the scheme, the generated numba pair loop, neighbour search, particles, shifting."""
