@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from run_throughput import ROOT, measure_case  # noqa: E402
 
 from sphflow.model.compose import compose  # noqa: E402
-from sphflow.case.config import load_case  # noqa: E402
+from sphflow.case.load import load_case  # noqa: E402
 from sphflow.errors import CaseError  # noqa: E402
 
 FREE = "stretch"

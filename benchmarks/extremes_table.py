@@ -268,7 +268,7 @@ def degenerate_particles(kind: str, dx: float):
 def run_degenerate(kind: str, sets: dict | None = None) -> Result:
     """The square's model with the scene's particles replaced, through Simulation.run."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.run.simulation import Simulation
 
     case = load_case(SQUARE, {"time.t_end": 0.2, **(sets or {})})

@@ -25,7 +25,7 @@ import xarray as xr
 from scipy.spatial import cKDTree
 
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.loop.shifting import FREE_SURFACE_SUM
 from sphflow.run.simulation import Simulation
 

@@ -20,7 +20,8 @@ import numpy as np
 
 from sphflow.loop import codegen
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case, parse_overrides
+from sphflow.case.load import load_case
+from sphflow.case.overrides import parse_overrides
 from sphflow.run.simulation import Simulation
 
 

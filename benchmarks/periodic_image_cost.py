@@ -38,7 +38,7 @@ def main() -> None:
     import numba
 
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.loop.rhs import RightHandSide
     from sphflow.run.simulation import Simulation
 

@@ -87,7 +87,7 @@ def bare_steps(n_target, threads, steps=20):
     import numba
 
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.run.simulation import Simulation
 
     numba.set_num_threads(threads)

@@ -12,7 +12,7 @@ import argparse
 import time
 
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.run.simulation import Simulation
 
 

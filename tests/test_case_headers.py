@@ -63,7 +63,7 @@ def reference_kinetic_energy_error(case, ds, t):
     matrix, which do not record it (their cells leave Re = 20, where the continuum solution of the
     square does not exist)."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow_std.diagnostics.reference import kinetic_energy_gap
 
     model = compose(load_case(str(case)))
@@ -100,7 +100,7 @@ def recorded(case, ds, name, t):
 def recordable(case: Path) -> set[str]:
     """The variables the case's diagnostics record, and the DERIVED measures."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
 
     model = compose(load_case(str(case)))
     return set(DERIVED).union(*(d.plugin.variables(model.dim, d.opts) for d in model.diagnostics))

@@ -173,7 +173,7 @@ def test_case_file_gives_the_same_initial_power():
     """cases/stretch_cube.yaml through the registry and Simulation gives the P_V(0) of the
     scene evaluated directly (L/dx = 20, MG): the same numbers by two paths, to round-off."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.run.simulation import Simulation
 
     sim = Simulation(compose(load_case(CASE, {})))

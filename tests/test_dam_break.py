@@ -154,7 +154,7 @@ def test_the_model_counts_the_wall_layers_the_scene_builds(case, sets):
     particles the scene builds: scenes counted 4 wall layers while building as many as the
     kernel needs (ctx.wall_layers), 5 at h/dx = 1.6 with the Gaussian, 3 with Wendland C2."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.loop.particles import Particles
 
     model = compose(load_case(case, sets))

@@ -135,7 +135,8 @@ def test_sigterm_the_moment_it_is_caught_ends_as_interrupted_with_nothing_half_w
 # -- 4. a stop reaches inside a step and into the set-up --------------------------------------------
 def _model(*pairs):
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case, parse_overrides
+    from sphflow.case.load import load_case
+    from sphflow.case.overrides import parse_overrides
 
     return compose(load_case(STRETCH, parse_overrides(["discretization.resolution=10", "time.t_end=0.05",
                                                        "output.every=0.01", *pairs])))
@@ -166,7 +167,8 @@ def test_a_stop_asked_during_set_up_ends_it_before_the_first_particle_is_built()
 def test_a_run_stopped_inside_a_step_resumes_to_the_uninterrupted_result_bit_for_bit(tmp_path):
     """Stopped at the 41st poll (inside the fifth step, between right-hand sides), the run ends as
     interrupted; resumed from its last checkpoint it gives the dataset of a run never stopped."""
-    from sphflow.case.config import load_case, parse_overrides
+    from sphflow.case.load import load_case
+    from sphflow.case.overrides import parse_overrides
     from sphflow.run.runs import run_case
 
     case = load_case(STRETCH, parse_overrides(["discretization.resolution=10", "time.t_end=0.1",

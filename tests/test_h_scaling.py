@@ -2,7 +2,9 @@
 import pytest
 
 from sphflow.model.compose import compose
-from sphflow.case.config import CaseError, load_case, parse_overrides
+from sphflow.errors import CaseError
+from sphflow.case.load import load_case
+from sphflow.case.overrides import parse_overrides
 
 STRETCH = "cases/stretch.yaml"
 

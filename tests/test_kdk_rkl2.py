@@ -6,7 +6,8 @@ import xarray as xr
 from numpy.polynomial import Legendre, Polynomial, legendre
 
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case, parse_overrides
+from sphflow.case.load import load_case
+from sphflow.case.overrides import parse_overrides
 from sphflow.errors import CaseError
 from support import sphflow
 from sphflow_std.integrators.kdk_rkl2 import EULER_VISCOUS_NUMBER, coefficients, reach, stages_for

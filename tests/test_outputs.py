@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from sphflow.cli import outputs as cli_outputs
 from sphflow.model import registry
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.run.runs import run_case
 
 ROOT = Path(__file__).resolve().parents[1]

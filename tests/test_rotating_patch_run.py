@@ -40,7 +40,7 @@ def test_mg_viscous_power_follows_the_exact_rate(runs):
 def initial_offset(resolution: int) -> float:
     """MG's P_V(0) / exact - 1 on the case's ring layout at R/dx = resolution (frozen particles)."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.run.simulation import Simulation
 
     sim = Simulation(compose(load_case(CASE, {"discretization.resolution": resolution})))

@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.run.simulation import Simulation
 from support import SPHFLOW, signal_after_frames, sphflow
 from test_walls import refused

@@ -12,7 +12,7 @@ import xarray as xr
 
 from sphflow.energy.budget import budget
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.loop.shifting import FREE_SURFACE_SUM
 from sphflow.run.simulation import Simulation
 from support import sphflow

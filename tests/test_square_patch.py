@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.run.simulation import Simulation
 from sphflow_std.scenes.square_pressure import initial_pressure
 

@@ -1,4 +1,4 @@
-"""The term table (issue 19): every list of plugin groups is derived from sphflow.terms.TERMS.
+"""The term table (issue 19): every list of plugin groups is derived from sphflow.model.terms.TERMS.
 
 The registry's groups and contracts, the case's plugin choices, the schema's choices and the
 generated loop's imports come from the one table; a case-model field without a row (or a row
@@ -10,12 +10,12 @@ from pathlib import Path
 
 import pytest
 
-from sphflow.case import config
+from sphflow.case import schema
 from sphflow.model import registry
 from sphflow.cli.outputs import case_schema
 from sphflow.loop.codegen import source_for
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.model.terms import BY_KIND, TERMS
 
 CASE = "cases/stretch.yaml"
@@ -30,14 +30,14 @@ def test_registry_groups_and_contracts_are_the_tables():
 
 
 def test_every_plugin_field_of_the_case_model_has_a_row_and_back():
-    assert {t.key for t in TERMS} == set(config._plugin_keys(config.Case))
+    assert {t.key for t in TERMS} == set(schema._plugin_keys(schema.Case))
 
 
 def test_a_row_without_a_case_field_fails_at_import(monkeypatch):
     extra = dataclasses.replace(BY_KIND["shifting"], kind="surface_tension", key="physics.surface_tension")
-    monkeypatch.setattr(config, "TERMS", TERMS + (extra,))
+    monkeypatch.setattr(schema, "TERMS", TERMS + (extra,))
     with pytest.raises(RuntimeError, match=r"rows without a field \['physics.surface_tension'\]"):
-        config._choices_in_model_order()
+        schema._choices_in_model_order()
 
 
 def test_plugin_choices_follow_the_case_model_order():

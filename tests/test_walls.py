@@ -96,7 +96,7 @@ def test_the_tanks_masses_weigh_the_compressible_equilibrium():
     settled column, at the lattice positions) is that weight at each particle's own depth to
     (g H / c0^2)^2 / 6 = 1.7e-5 of rho0 g H, its O(eps^2) terms."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
 
     model = compose(load_case(TANK, {"discretization.resolution": 20}))
     opts, ctx = model.case.scene.opts, model.scene_context
@@ -148,7 +148,7 @@ def test_a_force_along_a_periodic_axis_needs_a_no_slip_wall(tmp_path):
 def test_a_wall_moving_across_itself_is_refused():
     from sphflow.model.checks import moving_walls_are_tangent
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.errors import CaseError
     from sphflow.plugin import SetState
 

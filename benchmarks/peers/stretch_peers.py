@@ -83,7 +83,7 @@ def initial_state(resolution: int, folder: Path) -> tuple[Path, float]:
     """The square patch of cases/stretch.yaml at L/dx = resolution, with sphflow RK4's step rule, as
     an .npz for pysph_stretch.py; returns its path and the continuum's E_k(1)/E_k0."""
     from sphflow.model.compose import compose
-    from sphflow.case.config import load_case
+    from sphflow.case.load import load_case
     from sphflow.run.simulation import Simulation
 
     case = load_case(CASE, {"discretization.resolution": resolution})

@@ -30,7 +30,7 @@ import xarray as xr
 
 from sphflow.model import registry
 from sphflow.model.compose import compose
-from sphflow.case.config import load_case
+from sphflow.case.load import load_case
 from sphflow.errors import CaseError
 from sphflow.plugin import Kernel
 from sphflow.run.simulation import Simulation

@@ -12,7 +12,7 @@ from typing import List, Optional
 import typer
 from rich.table import Table
 
-from ..case.config import parse_overrides
+from ..case.overrides import parse_overrides
 from ..errors import CaseError
 from .console import bad_input, out as out_console, output_failed
 

@@ -19,7 +19,9 @@ from rich.table import Table
 from . import analysis as cli_analysis, outputs as cli_outputs, reference as cli_reference, runner as cli_runner
 from ..model import registry
 from ..model.compose import Model, compose
-from ..case.config import Case, load_case, parse_overrides
+from ..case.schema import Case
+from ..case.load import load_case
+from ..case.overrides import parse_overrides
 from .console import SHOW_TRACEBACK, bad_input, err, fail, internal_error, out, output_failed
 from ..errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
 

@@ -295,7 +295,7 @@ def plot(
 def _schema_path(key: str, many: bool) -> tuple[str, ...]:
     """Where the JSON Schema of case files holds the plugin choice at a dotted case key: the
     top-level properties, or a section's definition (a list's items for a list of plugins)."""
-    from ..case.config import Case
+    from ..case.schema import Case
 
     *sections, name = key.split(".")
     path, model = ("properties",), Case
@@ -337,7 +337,7 @@ def case_schema() -> dict:
     """JSON Schema of case files: ``Case.model_json_schema()`` with each plugin choice written as
     YAML allows (a name, or a mapping of the name and that plugin's options), the installed
     plugins listed."""
-    from ..case.config import Case
+    from ..case.schema import Case
 
     schema = Case.model_json_schema()
     schema["title"] = "sphflow case"
@@ -362,7 +362,7 @@ def case_schema() -> dict:
     defs.pop("PluginChoice", None)
     left = _refs_to(schema, "#/$defs/PluginChoice")
     if left:  # a plugin slot of the case model missing from the term table: the schema would point nowhere
-        raise RuntimeError(f"case schema: plugin choices at {', '.join(left)} are not in sphflow.terms.TERMS")
+        raise RuntimeError(f"case schema: plugin choices at {', '.join(left)} are not in sphflow.model.terms.TERMS")
     return schema
 
 

@@ -26,7 +26,7 @@ from ..loop.particles import Particles
 
 if TYPE_CHECKING:
     from .compose import Model
-    from ..case.config import Case
+    from ..case.schema import Case
     from ..plugin import InitialState
     from ..loop.shifting import Shifter
 

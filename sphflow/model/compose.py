@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from . import registry
 from .checks import MAX_PARTICLES, VERLET_SKIN, ball_volume, check, h_over_dx, layers_for, refuse
-from ..case.config import Case, PluginChoice
+from ..case.schema import Case, PluginChoice
 from ..plugin import Domain, OperatorContext, SceneContext, energy_partners
 from ..loop.scheme import Chosen, Scheme, default_term
 from .terms import loop_slots

@@ -14,7 +14,7 @@ from .. import __version__
 from ..model import registry
 from ..io.checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_stale_temporaries
 from ..model.compose import Model, compose
-from ..case.config import Case
+from ..case.schema import Case
 from ..cli.console import SHOW_TRACEBACK
 from ..errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, CaseError
 from ..io.outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, free_bytes, lock_path, refuse_folders,

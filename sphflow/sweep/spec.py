@@ -21,7 +21,10 @@ import yaml
 from pydantic import BaseModel, ConfigDict
 
 from ..model.compose import Model, compose
-from ..case.config import Case, case_from_dict, read_yaml, set_path
+from ..case.schema import Case
+from ..case.load import case_from_dict
+from ..case.reading import read_yaml
+from ..case.overrides import set_path
 from ..errors import CaseError
 
 
