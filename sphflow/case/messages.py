@@ -87,3 +87,8 @@ def validation_errors(exc: ValidationError, source: str, node) -> CaseError:
         loc = _user_loc(tuple(err["loc"]))
         lines.append(f"{source}{locate(node, loc)}: {describe(err, loc, _fields_at(loc))}")
     return one_message(lines)
+
+
+def refuse(case: Case, key: str, message: str) -> CaseError:
+    """A CaseError located like the loader's: 'file:line: key 'a.b': message'."""
+    return CaseError(f"{case.where(key)}key '{key}': {message}")

@@ -12,7 +12,9 @@ import math
 from dataclasses import dataclass, field
 
 from . import registry
-from .checks import MAX_PARTICLES, VERLET_SKIN, ball_volume, check, h_over_dx, layers_for, refuse
+from .checks import check
+from .sizing import MAX_PARTICLES, VERLET_SKIN, ball_volume, h_over_dx, layers_for
+from ..case.messages import refuse
 from ..case.schema import Case, PluginChoice
 from ..plugin import Domain, OperatorContext, SceneContext, energy_partners
 from ..loop.scheme import Chosen, Scheme, default_term
