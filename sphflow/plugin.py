@@ -1,7 +1,8 @@
-"""The plugin-facing API: the one sphflow module a plugin imports.
+"""The plugin-facing API: what a plugin implements and is handed.
 
-Each entry-point group has one description class here. A plugin module builds an instance
-and the distribution registers it, e.g. ``gaussian = "mypkg.kernels:KERNEL"`` under
+Each entry-point group has one description class here (the energy budget's physics a
+diagnostic may read, its terms and the units of energies and powers, is in
+:mod:`sphflow.energy.rates`). A plugin module builds an instance and the distribution registers it, e.g. ``gaussian = "mypkg.kernels:KERNEL"`` under
 ``sphflow.kernels``. Numba functions named here are *called from generated code*: sphflow
 writes a small module per plugin combination whose globals import them by their module path,
 so a plugin compiled with ``cache=True`` outside this repository runs at the built-ins' speed
@@ -17,6 +18,8 @@ from typing import Any, Callable, ClassVar, Protocol
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from .energy.rates import BUDGET_TERMS, budget_rates
+
 __all__ = [
     "Kernel",
     "EquationOfState",
@@ -24,7 +27,6 @@ __all__ = [
     "DensityDiffusion",
     "PressureGradient",
     "Continuity",
-    "energy_partners",
     "Shifting",
     "ShiftingContext",
     "Boundary",
@@ -41,11 +43,7 @@ __all__ = [
     "Diagnostic",
     "Frame",
     "Variable",
-    "BUDGET_TERMS",
-    "budget_rates",
     "Options",
-    "energy_units",
-    "power_units",
 ]
 
 
@@ -162,12 +160,6 @@ class Continuity:
     energy_partner: str
     options: type[Options] = Options
     reference: str = ""
-
-
-def energy_partners(pressure_gradient: PressureGradient, continuity: Continuity) -> bool:
-    """Whether the two exchange E_k and E_el exactly on the fluid pairs: either declares the other
-    (a third party's pressure gradient may pair with a built-in continuity form)."""
-    return pressure_gradient.energy_partner == continuity.name or continuity.energy_partner == pressure_gradient.name
 
 
 # --------------------------------------------------------------------------------------------
@@ -519,33 +511,6 @@ class Integrator(Protocol):
 # diagnostics
 
 
-BUDGET_TERMS = ("viscous_power_fluid", "wall_viscous_power", "wall_pressure_power", "wall_elastic_rate",
-                "diffusion_elastic_rate", "body_power")
-
-
-def budget_rates(m, v, p, rho, acc_viscous, acc_body=None, acc_wall_pressure=None, acc_wall_viscous=None,
-                 drho_wall=None, drho_diffusion=None) -> np.ndarray:
-    """The terms of d(E_k + E_el)/dt in the order of BUDGET_TERMS (a part that is None is 0).
-
-    With a pressure gradient and a continuity term that are energy partners (each plugin
-    declares its own, :func:`energy_partners`; e.g. the sum form -(1/rho_i) sum_j (p_i + p_j)
-    V_j grad_i W_ij with rho_i sum_j V_j u_ij . grad_i W_ij, or Monaghan's symmetric form with
-    sum_j m_j u_ij . grad_i W_ij) over the same pairs, a fluid-fluid pair's pressure power and
-    elastic rate sum m (p / rho^2) drho cancel, so these are all of it: fluid-pair viscous
-    power, the wall pairs' viscous and pressure power and elastic rate (continuity with the
-    wall's own velocity), density diffusion's elastic rate, the body forces' power. For forms
-    that are not partners the fluid pairs' exchange is what ``rate_identity_residual`` shows."""
-    def power(acc):
-        return 0.0 if acc is None else float(np.sum(m[:, None] * v * acc))
-
-    def elastic(drho):
-        return 0.0 if drho is None else float(np.sum(m * p / rho**2 * drho))
-
-    wall_viscous = power(acc_wall_viscous)
-    return np.array([power(acc_viscous) - wall_viscous, wall_viscous, power(acc_wall_pressure), elastic(drho_wall),
-                     elastic(drho_diffusion), power(acc_body)])
-
-
 @dataclass
 class Frame:
     """The state at an output time, with the accelerations of its right-hand side.
@@ -556,8 +521,8 @@ class Frame:
     pairs (the latter also inside acc_viscous), ``drho_wall`` the fluid-wall pairs' part of
     drho, ``drho_diffusion`` density diffusion's part (None where the case has no walls, or no
     diffusion).
-    ``rate_integrals`` are the BUDGET_TERMS integrated over every step of the run from t = 0,
-    then the sums of shifting's jumps (sphflow.rate_integrals.SHIFTING_TERMS),
+    ``rate_integrals`` are the BUDGET_TERMS (:mod:`sphflow.energy.rates`) integrated over every step of the run from t = 0,
+    then the sums of shifting's jumps (sphflow.energy.rate_integrals.SHIFTING_TERMS),
     kept only for a diagnostic that declares ``step_integrals = True``.
     ``velocity_gradient()`` gives the renormalised SPH gradient (N, dim, dim), exact for
     linear fields even at a free surface, computed once per frame on first use.
@@ -610,7 +575,7 @@ class Frame:
         return float(np.sum(self.m[:, None] * self.v * acc))
 
     def budget_rates(self) -> dict[str, float]:
-        """The terms of d(E_k + E_el)/dt at this frame (:func:`budget_rates`)."""
+        """The terms of d(E_k + E_el)/dt at this frame (:func:`sphflow.energy.rates.budget_rates`)."""
         return dict(zip(BUDGET_TERMS, budget_rates(self.m, self.v, self.p, self.rho, self.acc_viscous, self.acc_body,
                                                    self.acc_wall_pressure, self.acc_wall_viscous, self.drho_wall,
                                                    self.drho_diffusion)))
@@ -660,12 +625,3 @@ class Diagnostic(Protocol):
     def variables(self, dim: int, opts: Any) -> dict[str, Variable]: ...
 
     def compute(self, frame: Frame, opts: Any) -> dict[str, float | np.ndarray]: ...
-
-
-def energy_units(dim: int) -> str:
-    """Units of an energy per unit of the missing depth (J in 3D, J m-1 in 2D, J m-2 in 1D)."""
-    return "J" if dim == 3 else f"J m-{3 - dim}"
-
-
-def power_units(dim: int) -> str:
-    return "W" if dim == 3 else f"W m-{3 - dim}"

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from sphflow.model import registry
-from sphflow.plugin import energy_partners
+from sphflow.energy.rates import energy_partners
 from sphflow.loop.rhs import Physics, evaluate
 from support import lattice
 

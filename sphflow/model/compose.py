@@ -16,7 +16,8 @@ from .checks import check
 from .sizing import MAX_PARTICLES, VERLET_SKIN, ball_volume, h_over_dx, layers_for
 from ..case.messages import refuse
 from ..case.schema import Case, PluginChoice
-from ..plugin import Domain, OperatorContext, SceneContext, energy_partners
+from ..plugin import Domain, OperatorContext, SceneContext
+from ..energy.rates import energy_partners
 from ..loop.scheme import Chosen, Scheme, default_term
 from .terms import loop_slots
 

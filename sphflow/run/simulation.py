@@ -22,7 +22,8 @@ from ..errors import COMPLETED, DIVERGED, INTERRUPTED
 from .health import Diverged, HealthMonitor
 from ..loop.neighbors import NonFinitePositions
 from ..loop.particles import Particles
-from ..plugin import BUDGET_TERMS, Frame, budget_rates
+from ..energy.rates import BUDGET_TERMS, budget_rates
+from ..plugin import Frame
 from ..energy.rate_integrals import SHIFTING_TERMS, RateIntegrals
 from ..loop.rhs import Physics, RightHandSide
 from ..loop.shifting import Shifter

@@ -6,7 +6,8 @@ The gradient is the renormalised SPH one, exact for linear fields even at the fr
 """
 import numpy as np
 
-from sphflow.plugin import Options, Variable, power_units
+from sphflow.energy.rates import power_units
+from sphflow.plugin import Options, Variable
 
 
 class Dissipation:

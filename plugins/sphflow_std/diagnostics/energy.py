@@ -2,7 +2,8 @@
 
 P_V = sum_i m_i u_i . a_visc_i is the paper's "dEk/dt evaluated using <div V>" (PHYSICS.md 2).
 """
-from sphflow.plugin import Options, Variable, energy_units, power_units
+from sphflow.energy.rates import energy_units, power_units
+from sphflow.plugin import Options, Variable
 
 
 class Energy:

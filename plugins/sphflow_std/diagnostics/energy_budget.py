@@ -6,7 +6,8 @@ only falls, by the viscous power and density diffusion. A wave's decay is the de
 mechanical energy relative to rest (the first frame, a flat surface, for a standing wave
 released at its largest speed): ``mechanical_energy - mechanical_energy[0] + kinetic_energy[0]``.
 """
-from sphflow.plugin import Options, Variable, energy_units
+from sphflow.energy.rates import energy_units
+from sphflow.plugin import Options, Variable
 
 
 class EnergyBudget:

@@ -16,7 +16,8 @@ the run with them. Particle shifting changes the state between steps: ``shifting
 and ``shifting_potential_integral`` sum what the shifts changed of E_k + E_el and of E_pot from
 t = 0 (0 for a run without shifting).
 """
-from sphflow.plugin import BUDGET_TERMS, Options, Variable, energy_units, power_units
+from sphflow.energy.rates import BUDGET_TERMS, energy_units, power_units
+from sphflow.plugin import Options, Variable
 from sphflow.energy.rate_integrals import SHIFTING_TERMS
 
 RATES = {

@@ -8,7 +8,8 @@ t = 0 value, so the lattice's quadrature of E_k(0) does not count as an error; i
 ``sphflow report`` shows and its time-to-accuracy front ranks runs by. The SPH E_k(0) is the
 frame's ``start_energy`` (of the built state, so a resumed run has the same).
 """
-from sphflow.plugin import Options, Variable, energy_units, power_units
+from sphflow.energy.rates import energy_units, power_units
+from sphflow.plugin import Options, Variable
 
 
 class Reference:

@@ -10,7 +10,8 @@ elastic rate, is the ``energy_rates`` diagnostic's ``wall_work_rate``.
 """
 import numpy as np
 
-from sphflow.plugin import Options, Variable, power_units
+from sphflow.energy.rates import power_units
+from sphflow.plugin import Options, Variable
 
 
 def _force_units(dim):

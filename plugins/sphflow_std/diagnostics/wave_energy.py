@@ -15,7 +15,8 @@ Two measures, each normalised by its own start, so the lattice's quadrature of E
 """
 import numpy as np
 
-from sphflow.plugin import Options, Variable, energy_units
+from sphflow.energy.rates import energy_units
+from sphflow.plugin import Options, Variable
 
 EXACT = "the exact linear damped normal mode's energy history"
 
