@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.sweep.report import _markdown, _panels, make_report, summarise
+from sphflow.sweep.report import _markdown, make_report
+from sphflow.sweep.figures import _panels
+from sphflow.sweep.summary import summarise
 from sphflow.sweep.combine import combine
 from support import small_sweep
 

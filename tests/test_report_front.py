@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.sweep.report import FRONT_COLUMNS, GAP, TARGETS, front_csv, make_report, summarise, time_to_accuracy
+from sphflow.sweep.report import FRONT_COLUMNS, front_csv, make_report
+from sphflow.sweep.summary import GAP, TARGETS, summarise, time_to_accuracy
 from support import small_sweep
 
 RESOLUTIONS = [10, 20, 40]

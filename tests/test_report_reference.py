@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.sweep.report import _markdown, summarise
+from sphflow.sweep.report import _markdown
+from sphflow.sweep.summary import summarise
 from sphflow.sweep.combine import combine
 from support import small_sweep
 

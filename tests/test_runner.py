@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 
 from sphflow.io.checkpoint import checkpoint_path
 from sphflow.cli.runner import status, status_table, sweep
-from sphflow.sweep.report import pareto_front, richardson
+from sphflow.sweep.summary import pareto_front, richardson
 from sphflow.sweep.executors import run_sweep
 from sphflow.sweep.manifest import Manifest
 from sphflow.sweep.spec import load_sweep

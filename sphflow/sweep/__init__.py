@@ -4,7 +4,9 @@ A sweep file goes through the modules in the order it is used, each one job:
 ``spec`` (the sweep file read, every run resolved, composed and named; what it will cost),
 ``manifest`` (the folder's record of every run), ``executors`` (the runs on a pool or Dask,
 the stop signals), ``child`` (one run as a ``sphflow run`` child process and its outcome
-record), ``combine`` (``sweep.nc``). A sweep folder DIR holds::
+record), ``combine`` (``sweep.nc``); then ``sphflow report``: ``summary`` (the runs' errors,
+orders and fronts), ``report`` (report.md, tables, csv) and ``figures`` (its plots). A sweep
+folder DIR holds::
 
     manifest.json          one record per run (id, grid values, status, wall time, log),
                            rewritten atomically on every change

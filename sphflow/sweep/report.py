@@ -1,5 +1,7 @@
-"""The speed/accuracy trade of a finished sweep: each run's error against the scene's reference
-beside its cost, the observed convergence order per formulation, and a Pareto plot.
+"""The report of a finished sweep (``sphflow report``): report.md, its terminal tables and
+time_to_accuracy.csv, from the numbers of :mod:`sphflow.sweep.summary` and the figures of
+:mod:`sphflow.sweep.figures`: each run's error against the scene's reference beside its cost,
+the observed convergence order per formulation, and a Pareto plot.
 
 Errors are relative. dE_k/dt at t = 0 has an exact reference from the scene
 (``reference_dEk_dt_0``): the error is P_V(0) / reference - 1 with P_V the viscous power (what
@@ -19,7 +21,7 @@ against an independent reference (the variable attribute ``error_of``, set from
 names no diagnostic: what the runs recorded with the mark is what it shows.
 
 Runs that recorded the energy budget's rates (the ``energy_rates`` diagnostic with ``energy`` and
-``energy_budget``) get a section "Energy budget": each run's table of sphflow/budget.py, where
+``energy_budget``) get a section "Energy budget": each run's table of sphflow/energy/budget.py, where
 its kinetic and elastic energy went and what is left unaccounted.
 
 A *formulation* is one point of the sweep's dimensions other than the resolution (the
@@ -38,268 +40,59 @@ from __future__ import annotations
 import csv
 import io
 import itertools
-import json
-import math
-import textwrap
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 from rich.table import Table
-from scipy.optimize import brentq
 
 from ..energy import budget as energy
 from ..errors import COMPLETED, CaseError
 from ..io.atomic import write_atomic
 from .combine import combine
+from .figures import plot_front, plot_pareto
 from .manifest import Manifest
+from .summary import GAP, Formulation, FrontRow, fmt, marked_errors, summarise, time_to_accuracy
 
-RESOLUTION_KEY = "discretization.resolution"
-ASSUMED_ORDER = 2.0  # Richardson order when the three finest runs give none
 RUN_COLUMNS = ("formulation", "resolution", "status", "dEk/dt(0) error, P_V", "dEk/dt(0) error, sum m u.a",
                "Ek(end) error", "Ek(end) reference", "wall (s)", "rhs evaluations", "particles")
 ORDER_COLUMNS = ("formulation", "order of dEk/dt(0), P_V", "order of Ek(end)", "Ek(end) reference")
-PLOTTED = {"error_viscous_power_0": "dEk/dt(0) from P_V", "error_kinetic_energy_end": "Ek(end)"}
-GAP = "kinetic_energy_error"  # the reference diagnostic's (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1
-TARGETS = (0.10, 0.05, 0.02, 0.01)  # of the largest |gap| over time, for the time-to-accuracy front
 FRONT_COLUMNS = ("target", "formulation", "run", "max_abs_gap", "wall_time_s", "particle_rhs")
-
-
-@dataclass
-class RecordedError:
-    """A recorded scalar its diagnostic marked as the error against an independent reference,
-    over one formulation's runs."""
-
-    long_name: str
-    error_of: str
-    end: np.ndarray  # at the sweep's last output time
-    largest: np.ndarray  # largest |value| over the recorded times
-
-
-@dataclass
-class Formulation:
-    """The runs of one formulation, by increasing resolution."""
-
-    label: str
-    resolution: np.ndarray
-    status: np.ndarray
-    error_viscous_power_0: np.ndarray
-    error_dEk_dt_0: np.ndarray
-    error_kinetic_energy_end: np.ndarray
-    kinetic_energy_reference: str
-    wall_time_s: np.ndarray
-    rhs_evaluations: np.ndarray
-    n_particles: np.ndarray
-    run_id: np.ndarray  # as in the manifest: the dataset is runs/<id>.nc
-    recorded: dict[str, RecordedError] = field(default_factory=dict)
-
-    @property
-    def particle_rhs(self) -> np.ndarray:
-        """The machine-independent cost of each run: particles x right-hand-side evaluations."""
-        return self.n_particles * self.rhs_evaluations
-
-    def order(self, error: np.ndarray) -> float:
-        """Minus the least-squares slope of log |error| against log resolution."""
-        ok = np.isfinite(error) & (error != 0) & np.isfinite(self.resolution)
-        if ok.sum() < 2:
-            return math.nan
-        return -float(np.polyfit(np.log(self.resolution[ok]), np.log(np.abs(error[ok])), 1)[0])
-
-
-def observed_order(r: np.ndarray, e: np.ndarray) -> float | None:
-    """Order p of e(r) = e_inf + C r^-p through three runs, None unless they converge monotonically."""
-    if e[1] == e[2]:
-        return None
-    target = (e[0] - e[1]) / (e[1] - e[2])
-
-    def mismatch(p):
-        return (r[0] ** -p - r[1] ** -p) / (r[1] ** -p - r[2] ** -p) - target
-
-    lo, hi = 1e-3, 20.0
-    if not (np.isfinite(target) and mismatch(lo) < 0 < mismatch(hi)):
-        return None
-    return brentq(mismatch, lo, hi)
-
-
-def richardson(r: np.ndarray, e: np.ndarray) -> tuple[float, float, bool]:
-    """(e_inf, p, observed): the extrapolation of e to infinite resolution from the two finest
-    runs, with p observed on the three finest when they allow it, else ASSUMED_ORDER."""
-    p = observed_order(r[-3:], e[-3:]) if len(r) >= 3 else None
-    observed = p is not None
-    p = p if observed else ASSUMED_ORDER
-    return e[-1] + (e[-1] - e[-2]) / ((r[-1] / r[-2]) ** p - 1.0), p, observed
-
-
-def _kinetic_energy_reference(r, ek, ok) -> tuple[float, str]:
-    r, ek = r[ok], ek[ok]
-    if len(r) < 2:
-        return math.nan, "none: fewer than two completed resolutions"
-    value, p, observed = richardson(r, ek)
-    used = ", ".join(f"{x:g}" for x in r[-3 if observed else -2:])
-    return value, f"Richardson of {used}, {'observed' if observed else 'assumed'} order {p:.2f}"
-
-
-def _scene_kinetic_energy_gap(sub: xr.Dataset):
-    """(the gap at the end each run recorded, label), or None where no run recorded one: the
-    reference diagnostic's own number, each side over its E_k(0)."""
-    if GAP not in sub:
-        return None
-    end = sub[GAP].isel(time=-1).values
-    if not np.isfinite(end).any():
-        return None
-    sources = [str(s) for s in np.ravel(sub.reference_source.values) if s] if "reference_source" in sub else []
-    return end, (sources[0] if sources else "the scene's reference") + ", E_k(end)/E_k(0)"
-
-
-def _relative(sub: xr.Dataset, name: str, reference: str) -> np.ndarray:
-    if name not in sub or reference not in sub:
-        return np.full(sub.status.shape, np.nan)
-    return (sub[name].sel(time=0.0) / sub[reference]).values - 1.0
-
-
-def _recorded_errors(sub: xr.Dataset) -> dict[str, RecordedError]:
-    """The marked scalars (sweep dimensions and time only; profiles are not errors per run)."""
-    out = {}
-    for name, var in sub.data_vars.items():
-        if var.attrs.get("error_of") and set(var.dims) == set(sub.status.dims) | {"time"}:
-            values = var.transpose(*sub.status.dims, "time").values
-            out[name] = RecordedError(var.attrs.get("long_name", name), var.attrs["error_of"], values[..., -1],
-                                      np.fmax.reduce(np.abs(values), axis=-1))
-    return out
-
-
-def _resolution(ds: xr.Dataset) -> str | None:
-    return next((name for name, c in ds.coords.items() if c.attrs.get("sweep_key") == RESOLUTION_KEY), None)
-
-
-def summarise(ds: xr.Dataset) -> list[Formulation]:
-    """The formulations of a combined sweep dataset, each with its runs' errors and costs."""
-    res = _resolution(ds)
-    along = ds[res].dims[0] if res else None
-    others = [d for d in ds.status.dims if d != along]
-    formulations = []
-    for index in itertools.product(*(range(ds.sizes[d]) for d in others)):
-        sub = ds.isel(dict(zip(others, index)))
-        sub = sub.sortby(res) if along else sub.expand_dims("run")
-        label = ", ".join(f"{name}={_readable(sub[name].item())}" for d in others for name in _keys_along(ds, d))
-        formulations.append(_formulation(label or "all runs", sub, res))
-    return formulations
-
-
-def _keys_along(ds: xr.Dataset, dim: str) -> list[str]:
-    """The swept keys' names on one sweep dimension: its grid key, or every key of its zip group."""
-    return [name for name, c in ds.coords.items() if c.dims == (dim,) and "sweep_key" in c.attrs]
-
-
-def _readable(value) -> str:
-    """A swept value as a label reads it: a float to 6 digits (4/3 as 1.33333), a plugin choice
-    {"name": "antuono", "delta": 0.1} as antuono(delta=0.1), anything else as it is."""
-    if isinstance(value, float):
-        return f"{value:g}"
-    try:
-        choice = json.loads(value) if isinstance(value, str) else None
-    except ValueError:
-        choice = None
-    if not (isinstance(choice, dict) and "name" in choice):
-        return str(value)
-    options = ", ".join(f"{k}={v}" for k, v in choice.items() if k != "name")
-    return f"{choice['name']}({options})" if options else str(choice["name"])
-
-
-def _formulation(label: str, sub: xr.Dataset, res: str | None) -> Formulation:
-    r = sub[res].values.astype(float) if res else np.full(sub.status.shape, np.nan)
-    status = sub.status.values.astype(str)
-    scene_gap = _scene_kinetic_energy_gap(sub)
-    if scene_gap is not None:
-        error_end, how = scene_gap
-    else:
-        ek = sub.kinetic_energy.isel(time=-1).values
-        reference, how = _kinetic_energy_reference(r, ek, np.isfinite(ek) & np.isfinite(r) & (status == COMPLETED))
-        error_end = ek / reference - 1.0
-    return Formulation(
-        label=label, resolution=r, status=status,
-        error_viscous_power_0=_relative(sub, "viscous_power", "reference_dEk_dt_0"),
-        error_dEk_dt_0=_relative(sub, "dEk_dt", "reference_dEk_dt_0"),
-        error_kinetic_energy_end=error_end, kinetic_energy_reference=how,
-        wall_time_s=sub.wall_time_s.values, rhs_evaluations=sub.rhs_evaluations.values,
-        n_particles=sub.n_particles.values, run_id=sub.run_id.values.astype(str), recorded=_recorded_errors(sub),
-    )
-
-
-def _fmt(x: float, spec: str) -> str:
-    return "—" if not np.isfinite(x) else format(x, spec)
 
 
 def _run_rows(formulations: list[Formulation]) -> list[list[str]]:
     rows = []
     for f in formulations:
         for i in range(len(f.status)):
-            rows.append([f.label, _fmt(f.resolution[i], "g"), str(f.status[i]),
-                         _fmt(f.error_viscous_power_0[i], "+.3e"), _fmt(f.error_dEk_dt_0[i], "+.3e"),
-                         _fmt(f.error_kinetic_energy_end[i], "+.3e"), f.kinetic_energy_reference,
-                         _fmt(f.wall_time_s[i], ".2f"), _fmt(f.rhs_evaluations[i], ".0f"),
-                         _fmt(f.n_particles[i], ".0f")])
+            rows.append([f.label, fmt(f.resolution[i], "g"), str(f.status[i]),
+                         fmt(f.error_viscous_power_0[i], "+.3e"), fmt(f.error_dEk_dt_0[i], "+.3e"),
+                         fmt(f.error_kinetic_energy_end[i], "+.3e"), f.kinetic_energy_reference,
+                         fmt(f.wall_time_s[i], ".2f"), fmt(f.rhs_evaluations[i], ".0f"),
+                         fmt(f.n_particles[i], ".0f")])
     return rows
 
 
 def _order_rows(formulations: list[Formulation]) -> list[list[str]]:
-    return [[f.label, _fmt(f.order(f.error_viscous_power_0), ".2f"), _fmt(f.order(f.error_kinetic_energy_end), ".2f"),
+    return [[f.label, fmt(f.order(f.error_viscous_power_0), ".2f"), fmt(f.order(f.error_kinetic_energy_end), ".2f"),
              f.kinetic_energy_reference] for f in formulations]
-
-
-def _marked(formulations: list[Formulation]) -> dict[str, RecordedError]:
-    """The sweep's marked errors by name (every formulation of a sweep has the same variables)."""
-    return formulations[0].recorded if formulations else {}
 
 
 def _marked_tables(formulations: list[Formulation]) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
     """(title, columns, rows) of the marked errors' run table and order table; none without
     marked errors. Columns hold no "|": they go into markdown tables."""
-    marked = _marked(formulations)
+    marked = marked_errors(formulations)
     if not marked:
         return []
     columns = list(itertools.chain(*((f"{name} (end)", f"{name} (max over t)") for name in marked)))
-    runs = [[f.label, _fmt(f.resolution[i], "g"), str(f.status[i]),
-             *(text for e in f.recorded.values() for text in (_fmt(e.end[i], "+.3e"), _fmt(e.largest[i], ".3e"))),
-             _fmt(f.wall_time_s[i], ".2f")] for f in formulations for i in range(len(f.status))]
-    orders = [[f.label, *(_fmt(f.order(values), ".2f") for e in f.recorded.values() for values in (e.end, e.largest))]
+    runs = [[f.label, fmt(f.resolution[i], "g"), str(f.status[i]),
+             *(text for e in f.recorded.values() for text in (fmt(e.end[i], "+.3e"), fmt(e.largest[i], ".3e"))),
+             fmt(f.wall_time_s[i], ".2f")] for f in formulations for i in range(len(f.status))]
+    orders = [[f.label, *(fmt(f.order(values), ".2f") for e in f.recorded.values() for values in (e.end, e.largest))]
               for f in formulations]
     return [("errors the runs recorded against independent references",
              ("formulation", "resolution", "status", *columns, "wall (s)"), runs),
             ("observed convergence order of the recorded errors",
              ("formulation", *(f"order of {c}" for c in columns)), orders)]
-
-
-@dataclass(frozen=True)
-class FrontRow:
-    """One row of time_to_accuracy.csv: a formulation's cheapest run within a target ("" and NaN: none is)."""
-
-    target: float
-    formulation: str
-    run: str
-    max_abs_gap: float  # largest |gap| over the run's recorded times
-    wall_time_s: float
-    particle_rhs: float
-    resolution: float  # of the run, for the report's table
-
-
-def cheapest_within(f: Formulation, target: float) -> FrontRow:
-    """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| is at most ``target``."""
-    gaps = f.recorded[GAP].largest
-    meets = np.flatnonzero((f.status == COMPLETED) & (gaps <= target) & np.isfinite(f.particle_rhs))
-    if not len(meets):
-        return FrontRow(target, f.label, "", math.nan, math.nan, math.nan, math.nan)
-    i = min(meets, key=lambda j: (f.particle_rhs[j], gaps[j]))
-    return FrontRow(target, f.label, str(f.run_id[i]), float(gaps[i]), float(f.wall_time_s[i]),
-                    float(f.particle_rhs[i]), float(f.resolution[i]))
-
-
-def time_to_accuracy(formulations: list[Formulation], targets=TARGETS) -> list[FrontRow]:
-    """One row per target and formulation, by target; none where the runs recorded no gap."""
-    if GAP not in _marked(formulations):
-        return []
-    return [cheapest_within(f, target) for target in targets for f in formulations]
 
 
 def front_csv(rows: list[FrontRow]) -> str:
@@ -317,9 +110,9 @@ FRONT_TABLE = ("target", "formulation", "run", "resolution", "max abs gap", "wal
 
 
 def _front_rows(rows: list[FrontRow]) -> list[list[str]]:
-    return [[f"{r.target:.0%}", r.formulation, r.run or "none within it", _fmt(r.resolution, "g"),
-             _fmt(100 * r.max_abs_gap, ".2f") + "%" * bool(r.run), _fmt(r.wall_time_s, ".2f"),
-             _fmt(r.particle_rhs, ".3e")] for r in rows]
+    return [[f"{r.target:.0%}", r.formulation, r.run or "none within it", fmt(r.resolution, "g"),
+             fmt(100 * r.max_abs_gap, ".2f") + "%" * bool(r.run), fmt(r.wall_time_s, ".2f"),
+             fmt(r.particle_rhs, ".3e")] for r in rows]
 
 
 def reference_line(dataset: str | Path) -> str | None:
@@ -382,7 +175,7 @@ def _marked_markdown(formulations: list[Formulation]) -> list[str]:
         "## Errors recorded against independent references",
         "Each variable its diagnostic marked as the error against an independent reference: its value at the "
         "sweep's last output time (end) and its largest |value| over the recorded times (max over t).",
-        "\n".join(f"- `{name}`: {e.long_name}; against {e.error_of}" for name, e in _marked(formulations).items()),
+        "\n".join(f"- `{name}`: {e.long_name}; against {e.error_of}" for name, e in marked_errors(formulations).items()),
         _markdown_table(run_columns, runs),
         "### Observed convergence order of the recorded errors",
         "Minus the least-squares slope of log |error| against log resolution.",
@@ -448,95 +241,6 @@ def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str
     ]) + "\n"
 
 
-def pareto_front(cost: np.ndarray, error: np.ndarray) -> np.ndarray:
-    """Indices of the runs no other run beats on both cost and error, by increasing cost."""
-    front, best = [], math.inf
-    for i in np.argsort(cost, kind="stable"):
-        if error[i] < best:
-            front.append(i)
-            best = error[i]
-    return np.array(front, dtype=int)
-
-
-def _panels(formulations: list[Formulation]) -> list[tuple[str, str, list[np.ndarray]]]:
-    """(title, y label, error per formulation) of each Pareto panel: the report's own errors,
-    then the marked ones at the end. A panel without a finite error is left out (when none has
-    one, the report's own stay, empty)."""
-    own = [(title, f"|relative error of {title}|", [getattr(f, attr) for f in formulations])
-           for attr, title in PLOTTED.items()]
-    marked = [(f"{name} (end)", f"|{name}| at the end", [f.recorded[name].end for f in formulations])
-              for name in _marked(formulations)]
-    panels = [panel for panel in own + marked if any(np.isfinite(error).any() for error in panel[2])]
-    return panels or own
-
-
-def _figure(columns: int = 1, rows: int = 1, size=(5.5, 4.5)):
-    """A matplotlib Figure on the Agg canvas (no pyplot state) and its axes, flat."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(size[0] * columns, size[1] * rows), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig, fig.subplots(rows, columns, sharex=True, squeeze=False).ravel()
-
-
-def _save(fig, path: Path) -> None:
-    png = io.BytesIO()
-    fig.savefig(png, format="png", dpi=120)
-    write_atomic(path, png.getvalue())
-
-
-def _plot(formulations: list[Formulation], path: Path) -> None:
-    panels = _panels(formulations)
-    columns = len(panels) if len(panels) <= 3 else math.ceil(len(panels) / 2)
-    fig, axes = _figure(columns, math.ceil(len(panels) / columns))
-    for ax in axes[len(panels):]:
-        fig.delaxes(ax)
-    for ax, (title, ylabel, errors_of) in zip(axes, panels):
-        costs, errors = [], []
-        for f, error in zip(formulations, errors_of):
-            error = np.abs(error)
-            ok = np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
-            ax.loglog(f.wall_time_s[ok], error[ok], "o", label=f.label)
-            _annotate_resolutions(ax, f.wall_time_s[ok], error[ok], f.resolution[ok])
-            costs.extend(f.wall_time_s[ok])
-            errors.extend(error[ok])
-        front = pareto_front(np.array(costs), np.array(errors))
-        if len(front):
-            ax.step(np.array(costs)[front], np.array(errors)[front], "k--", where="post", lw=1, label="Pareto front")
-        ax.set(xlabel="wall time (s)", ylabel=ylabel, title=title)
-        ax.legend(fontsize="small")
-    _save(fig, path)
-
-
-def _annotate_resolutions(ax, x, y, resolution) -> None:
-    for xi, yi, r in zip(x, y, resolution):
-        ax.annotate(_fmt(r, "g"), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize="x-small")
-
-
-def _plot_front(formulations: list[Formulation], path: Path) -> None:
-    """Particle right-hand sides against the largest |gap|, log-log: each formulation's completed
-    runs (labelled by resolution) and its front, the least cost that reaches a given gap, as a
-    step line; the targets as dotted lines."""
-    fig, (ax,) = _figure(size=(7.0, 5.0 + 0.3 * len(formulations)))
-    for f in formulations:
-        gap, cost = f.recorded[GAP].largest, f.particle_rhs
-        ok = (f.status == COMPLETED) & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
-        (points,) = ax.loglog(gap[ok], cost[ok], "o", label=textwrap.fill(f.label, 100))
-        _annotate_resolutions(ax, gap[ok], cost[ok], f.resolution[ok])
-        front = pareto_front(cost[ok], gap[ok])[::-1]  # by increasing gap
-        if len(front):
-            ax.step(gap[ok][front], cost[ok][front], "--", where="post", lw=1, color=points.get_color())
-    for target in TARGETS:
-        ax.axvline(target, color="0.6", ls=":", lw=1)
-        ax.annotate(f"{target:.0%}", (target, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
-                    textcoords="offset points", fontsize="x-small", color="0.4")
-    ax.set(xlabel="largest |gap| over time, gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1",
-           ylabel="particle right-hand sides", title="time to accuracy: each run's cost, each formulation's front")
-    fig.legend(loc="outside lower center", fontsize="x-small")  # below the axes: labels are long
-    _save(fig, path)
-
-
 def make_report(out_dir: str | Path) -> list[Path]:
     """Write DIR/report.md and DIR/pareto.png for a finished sweep, and, where the runs recorded
     the gap to the scene's reference, DIR/time_to_accuracy.csv and .png; returns their paths."""
@@ -545,9 +249,9 @@ def make_report(out_dir: str | Path) -> list[Path]:
     front = time_to_accuracy(formulations)
     paths = [out / "report.md", out / "pareto.png"]
     write_atomic(paths[0], _markdown(formulations, sweep, budgets(out), front))
-    _plot(formulations, paths[1])
+    plot_pareto(formulations, paths[1])
     if front:
         paths += [out / "time_to_accuracy.csv", out / "time_to_accuracy.png"]
         write_atomic(paths[2], front_csv(front))
-        _plot_front(formulations, paths[3])
+        plot_front(formulations, paths[3])
     return paths
