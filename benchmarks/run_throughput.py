@@ -2,7 +2,7 @@
 """Throughput of real `sphflow run` steps, and the neighbour list's real rebuild interval.
 
 Each measurement is one whole run of the stretching square (cases/stretch.yaml) through
-``sphflow.runs.run_case``: dt control, health checks, diagnostics, checkpoints and the synced
+``sphflow.run.runs.run_case``: dt control, health checks, diagnostics, checkpoints and the synced
 netCDF frames all count. The pair loop is compiled (or loaded from numba's cache) first by a
 short warm-up run in the same process, so no compile is timed. Steps, right-hand sides, wall
 time and neighbour-list builds are read back from the run dataset's attributes (a tree whose
@@ -39,9 +39,19 @@ DRIVER = r"""
 import json, sys, time
 from pathlib import Path
 import netCDF4
-import sphflow, sphflow.neighbors as nb
-from sphflow.config import load_case
-from sphflow.runs import run_case
+import sphflow
+try:  # this tree's layout (packages, issue 19): run_case takes the composed model
+    import sphflow.loop.neighbors as nb
+    from sphflow.case.load import load_case
+    from sphflow.model.compose import compose
+    from sphflow.run.runs import run_case as run_model
+
+    def run_case(case, folder):
+        return run_model(compose(case), folder)
+except ImportError:  # a tree from before the packages, measured beside this one
+    import sphflow.neighbors as nb
+    from sphflow.config import load_case
+    from sphflow.runs import run_case
 
 case_file, overrides, out = sys.argv[1], json.loads(sys.argv[2]), Path(sys.argv[3])
 lists = []

@@ -169,15 +169,16 @@ def test_a_run_stopped_inside_a_step_resumes_to_the_uninterrupted_result_bit_for
     interrupted; resumed from its last checkpoint it gives the dataset of a run never stopped."""
     from sphflow.case.load import load_case
     from sphflow.case.overrides import parse_overrides
+    from sphflow.model.compose import compose
     from sphflow.run.runs import run_case
 
-    case = load_case(STRETCH, parse_overrides(["discretization.resolution=10", "time.t_end=0.1",
-                                               "output.every=0.01"]))
-    full = run_case(case, tmp_path / "full")
+    model = compose(load_case(STRETCH, parse_overrides(["discretization.resolution=10", "time.t_end=0.1",
+                                                        "output.every=0.01"])))
+    full = run_case(model, tmp_path / "full")
     polls = iter(range(10**6))
-    cut = run_case(case, tmp_path / "cut", should_stop=lambda: next(polls) >= 40)
+    cut = run_case(model, tmp_path / "cut", should_stop=lambda: next(polls) >= 40)
     assert cut.status == "interrupted" and "abandoned" in cut.message, cut.message
-    resumed = run_case(case, tmp_path / "cut", resume=True)
+    resumed = run_case(model, tmp_path / "cut", resume=True)
     assert full.status == resumed.status == "completed"
     with xr.open_dataset(full.path) as a, xr.open_dataset(resumed.path) as b:
         xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())

@@ -59,14 +59,16 @@ def test_a_plain_run_refuses_a_stopped_run_of_another_case_and_resume_finishes_i
 KILLED_AT_STEP_5 = """
 import os, signal, sys
 from pathlib import Path
-from sphflow.config import load_case, parse_overrides
-from sphflow.runs import run_case
+from sphflow.case.load import load_case
+from sphflow.case.overrides import parse_overrides
+from sphflow.model.compose import compose
+from sphflow.run.runs import run_case
 
 def on_step(t, steps):  # between steps, never inside a write: what a kill -9 at a random moment mostly hits
     if steps == 5:
         os.kill(os.getpid(), signal.SIGKILL)
 
-run_case(load_case(sys.argv[1], parse_overrides(sys.argv[3:])), Path(sys.argv[2]), on_step)
+run_case(compose(load_case(sys.argv[1], parse_overrides(sys.argv[3:]))), Path(sys.argv[2]), on_step)
 """
 
 

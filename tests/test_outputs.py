@@ -15,6 +15,7 @@ from typer.testing import CliRunner
 from sphflow.cli import outputs as cli_outputs
 from sphflow.model import registry
 from sphflow.case.load import load_case
+from sphflow.model.compose import compose
 from sphflow.run.runs import run_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -35,7 +36,7 @@ def runs(tmp_path_factory):
         folder = tmp_path_factory.mktemp(f"snapshots_{snapshots}")
         case = load_case(ROOT / "cases" / "stretch.yaml", {
             "discretization.resolution": 8, "time.t_end": 0.02, "output.every": 0.01, "output.snapshots": snapshots})
-        out[snapshots] = run_case(case, folder).path
+        out[snapshots] = run_case(compose(case), folder).path
     return out
 
 

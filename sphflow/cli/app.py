@@ -70,15 +70,15 @@ def run(
                 from ..io.outdir import OutputFailed
                 from ..run.runs import run_case  # numba and the loop load only for a real run
 
-                case, _ = _composed(case_file, sets)
+                case, model = _composed(case_file, sets)
                 stop_if_asked(stop, "during start-up")
                 options = {"resume": resume, "overwrite": overwrite, "note": _note}
                 try:
                     if err.is_terminal:
                         with _progress(case.time.t_end) as on_step:
-                            result = run_case(case, out_dir, on_step, stop, **options)
+                            result = run_case(model, out_dir, on_step, stop, **options)
                     else:
-                        result = run_case(case, out_dir, should_stop=stop, **options)
+                        result = run_case(model, out_dir, should_stop=stop, **options)
                 except OutputFailed as exc:  # before any work: no room for the first frame
                     message = f"{exc}; nothing was written: free space (or give another --out), then run the same " \
                               "command again"

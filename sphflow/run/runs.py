@@ -13,7 +13,7 @@ import numpy as np
 from .. import __version__
 from ..model import registry
 from ..io.checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_stale_temporaries
-from ..model.compose import Model, compose
+from ..model.compose import Model
 from ..case.schema import Case
 from ..cli.console import SHOW_TRACEBACK
 from ..errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, CaseError
@@ -126,10 +126,11 @@ def _clear_for_fresh_run(case: Case, dataset: Path, overwrite: bool) -> None:
         raise CaseError(f"{unfinished}: go on with it with --resume, or discard it and start afresh with --overwrite")
 
 
-def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | None = None,
+def run_case(model: Model, out_dir: Path, on_step: Callable[[float, int], None] | None = None,
              should_stop: Callable[[], bool] = lambda: False, resume: bool = False, overwrite: bool = False,
              note: Callable[[str], None] = lambda text: None) -> RunResult:
-    """Run ``case`` and write ``out_dir/<case.name>.nc``; never raises for a run that goes bad.
+    """Run the composed ``model`` (its case refused nothing: compose ran every check) and write
+    ``out_dir/<case.name>.nc``; never raises for a run that goes bad. The caller composes, once.
 
     ``resume`` continues an interrupted run from its last checkpoint (CaseError if it belongs to
     another case or cannot be used; with no checkpoint and no frame written it starts afresh,
@@ -141,14 +142,15 @@ def run_case(case: Case, out_dir: Path, on_step: Callable[[float, int], None] | 
     if resume and overwrite:
         raise CaseError("--resume and --overwrite exclude each other: --resume goes on with the run in --out, "
                         "--overwrite discards it")
-    dataset = usable_folder(out_dir) / f"{case.name}.nc"
+    dataset = usable_folder(out_dir) / f"{model.case.name}.nc"
     refuse_folders([dataset, part_path(dataset), lock_path(dataset), checkpoint_path(dataset)])
     with dataset_lock(dataset):
-        return _run_locked(case, dataset, on_step, should_stop, resume, overwrite, note)
+        return _run_locked(model, dataset, on_step, should_stop, resume, overwrite, note)
 
 
-def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, overwrite: bool, note) -> RunResult:
+def _run_locked(model: Model, dataset: Path, on_step, should_stop, resume: bool, overwrite: bool, note) -> RunResult:
     start = time.perf_counter()
+    case = model.case
     for written_atomically in (checkpoint_path(dataset), progress_path(dataset)):  # by a process killed mid-write
         remove_stale_temporaries(written_atomically)
     checkpoint = _checkpoint_to_resume(case, dataset, note) if resume else None
@@ -156,7 +158,6 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
         _clear_for_fresh_run(case, dataset, overwrite)
     earlier = checkpoint.wall_time_s if checkpoint else 0.0
     earlier_builds = checkpoint.list_builds if checkpoint else 0
-    model = compose(case)
     _room_to_start(model, dataset, checkpoint)
     sim = Simulation(model, should_stop)
     P = sim.particles
