@@ -24,6 +24,7 @@ INTERNAL_ERROR = EXIT[FAILED]  # a bug in sphflow or a plugin: one line, the tra
 BAD_INPUT = EXIT[BAD_INPUT_STATUS]
 IO_ERROR = EXIT[IO_FAILED]  # an output could not be written (a full disk, an I/O error)
 INTERRUPTED_EXIT = EXIT[INTERRUPTED]  # a stop signal (SIGINT, SIGTERM, SIGHUP)
+SHOW_TRACEBACK = "SPHFLOW_TRACEBACK"  # set to 1 for the traceback of an internal error (the CLI, a run)
 
 
 def sweep_exit_code(statuses: set[str]) -> int:

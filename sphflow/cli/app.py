@@ -22,8 +22,8 @@ from ..model.compose import Model, compose
 from ..case.schema import Case
 from ..case.load import load_case
 from ..case.overrides import parse_overrides
-from .console import SHOW_TRACEBACK, bad_input, err, fail, internal_error, out, output_failed
-from ..errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED
+from .console import bad_input, err, fail, internal_error, out, output_failed
+from ..errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED, SHOW_TRACEBACK
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Plugin-based SPH for viscous free-surface flows.")

@@ -7,9 +7,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from ..errors import BAD_INPUT, INTERNAL_ERROR, IO_ERROR, CaseError
-
-SHOW_TRACEBACK = "SPHFLOW_TRACEBACK"  # set to 1 for the traceback of an internal error
+from ..errors import BAD_INPUT, INTERNAL_ERROR, IO_ERROR, SHOW_TRACEBACK, CaseError
 
 out = Console()
 err = Console(stderr=True)

@@ -15,8 +15,7 @@ from ..model import registry
 from ..io.checkpoint import Checkpoint, CheckpointDamaged, checkpoint_path, remove_stale_temporaries
 from ..model.compose import Model
 from ..case.schema import Case
-from ..cli.console import SHOW_TRACEBACK
-from ..errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, CaseError
+from ..errors import COMPLETED, FAILED, FINISHED, IO_FAILED, RUNNING, SHOW_TRACEBACK, CaseError
 from ..io.outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, free_bytes, lock_path, refuse_folders,
                          usable_folder)
 from ..io.output import Recorder, part_path, run_state
