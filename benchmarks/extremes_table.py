@@ -18,7 +18,7 @@ force. Masses are rho(t=0) dx^dim (lattice scenes).
 
 The degenerate inputs (one particle, two coincident particles, an empty scene) cannot be
 written as a case: validation refuses them (too few particles to half-fill a kernel support).
-They are run in-process, with the scene replaced, through sphflow.simulation.Simulation.
+They are run in-process, with the scene replaced, through sphflow.run.simulation.Simulation.
 
     python benchmarks/extremes_table.py                 # CI size, as tests/test_extremes.py runs it
     python benchmarks/extremes_table.py --t-end 1.0     # the docs/stability.md table

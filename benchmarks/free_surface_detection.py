@@ -1,5 +1,5 @@
 """How reliably the shifting pass finds a free surface: its kernel-sum threshold
-(sphflow.shifting.FREE_SURFACE_SUM) beside Marrone et al.'s eigenvalue test (J. Comput. Phys.
+(sphflow.loop.shifting.FREE_SURFACE_SUM) beside Marrone et al.'s eigenvalue test (J. Comput. Phys.
 229, 3652, 2010: lambda_min of B_i = sum_j (r_j - r_i) (x) grad W_ij V_j below 0.2 is surface,
 0.2-0.75 a candidate decided by the scan of the umbrella region around the normal), 2D.
 

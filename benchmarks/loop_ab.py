@@ -3,7 +3,7 @@
 
 Timing two trees in two processes on a shared machine scatters by tens of per cent; here both
 templates are rendered for the same case (this tree's codegen, the other tree's
-``sphflow/templates/pair_loop.py.tmpl``) and called alternately on the same particles, so load
+``sphflow/loop/templates/pair_loop.py.tmpl``) and called alternately on the same particles, so load
 hits both alike. Prints the minimum and median ms of one right-hand side of each and their ratios;
 the two must give the same acc (checked).
 

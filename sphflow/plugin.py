@@ -214,7 +214,7 @@ class Shifting:
     float64 array ``prm``.
 
     If ``free_surface(opts)``, the core finds the free surface (a fluid particle whose kernel
-    sum is below ``sphflow.shifting.FREE_SURFACE_SUM``), leaves the particles on it in place and
+    sum is below ``sphflow.loop.shifting.FREE_SURFACE_SUM``), leaves the particles on it in place and
     removes the normal component n.dr from the shift of a particle within the kernel support of
     one (its band), n = -grad C / |grad C| (Lind et al. 2012; Sun et al. 2017), so no shift takes
     a particle out of the fluid; otherwise a case with a free surface is refused.

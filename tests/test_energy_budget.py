@@ -2,7 +2,7 @@
 
 Semi-discretely d(E_k + E_el)/dt is the sum of the energy_rates terms (fluid-fluid pressure
 power and elastic rate cancel pair by pair), checked at every frame to round-off. Over a run the
-step integrals (sphflow/rate_integrals.py, RK4's own weights) leave only the time integrator's
+step integrals (sphflow/energy/rate_integrals.py, RK4's own weights) leave only the time integrator's
 error. Measured (res 10, t_end 0.5 s, the tank's budget of 2.8 J m-1 of wall pressure work):
 residual 1.55e-6 of the largest flow at cfl 0.5 and 2.3e-8 at cfl 0.25, a factor 68 for half
 the step, so the residual is the integrator's (RK4: 16 expected; the kernel's cut-off makes the

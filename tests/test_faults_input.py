@@ -96,7 +96,7 @@ def test_an_alias_bomb_is_named_as_aliases(tmp_path):
 # -- 3. signals: SIGHUP, and stop handlers from the first line --------------------------------------
 def test_the_console_script_installs_the_stop_handlers_before_any_slow_import():
     """SIGTERM in the first ~0.6 s of a run killed it (exit 143): the handlers came after the imports.
-    The console script now enters through sphflow.stopping, which imports only the standard
+    The console script now enters through sphflow.run.stopping, which imports only the standard
     library and installs the handlers of SIGINT, SIGTERM and SIGHUP before importing the CLI."""
     from importlib.metadata import entry_points
 

@@ -1,5 +1,5 @@
-"""sphflow export / plot / schema (sphflow/cli_outputs.py), through a local typer app so the tests
-do not depend on how sphflow.cli registers them; tiny runs made in-process."""
+"""sphflow export / plot / schema (sphflow/cli/outputs.py), through a local typer app so the tests
+do not depend on how sphflow.cli.app registers them; tiny runs made in-process."""
 import json
 import re
 import struct

@@ -1,6 +1,6 @@
 """Every refusal of a case, through `sphflow validate`, `sphflow run` and `sphflow sweep` alike.
 
-REFUSALS holds one case for each refusal the code has (sphflow/checks.py, and the few compose
+REFUSALS holds one case for each refusal the code has (sphflow/model/checks.py, and the few compose
 raises while deriving the model): both commands must exit 2 with the same one message, and a
 sweep of that case must exit 2 before its first run starts (no sweep folder made). Before the
 checks were one list, `validate` exited 0 on those marked MOVED (they were found only once

@@ -2,7 +2,7 @@
 without the rates has none.
 
 The numbers of the report's table are checked against an independent computation from the
-run's raw variables (written out here, not sphflow.budget's code): the change of each energy
+run's raw variables (written out here, not sphflow.energy.budget's code): the change of each energy
 between the first and last frame, each rate's step integral (its ``_integral`` variable's
 change), the trapezoid over the frames summed by hand and Richardson's (T_h - T_2h) / 3; and
 against the physics of the case: the stretching square has no walls, forces or diffusion, so

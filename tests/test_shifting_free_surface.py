@@ -31,7 +31,7 @@ def simulation(case, shifting=FS, **sets):
 def test_surface_particles_stay_and_their_neighbours_shift_only_along_the_surface():
     """The stretching square at L/dx = 20 with every particle moved by up to 0.1 dx at random:
     the surface the pass finds is the lattice's outer row (76 particles, kernel sums 0.51-0.71
-    against 0.91 one row in, sphflow/shifting.py), their shifts are exactly 0, and the shifts
+    against 0.91 one row in, sphflow/loop/shifting.py), their shifts are exactly 0, and the shifts
     in the band (the particles closer than the kernel's support 3h to one of them, 202 here)
     have no component along the normal n = -grad C / |grad C| beyond round-off."""
     sim = simulation(STRETCH, **{"discretization.resolution": 20})

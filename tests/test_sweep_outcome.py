@@ -1,4 +1,4 @@
-"""A sweep's child run reports how it ended as data (sphflow.outcome), not through its log: the
+"""A sweep's child run reports how it ended as data (sphflow.run.outcome), not through its log: the
 child writes a record beside its dataset, the parent reads it, and a child that left none
 (killed) is said to be so from its exit code."""
 import json

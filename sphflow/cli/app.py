@@ -60,7 +60,7 @@ def run(
     checkpoint in OUT: --resume goes on with it, --overwrite discards it; a plain run refuses it.
     A dataset already there is replaced when the run ends, only by a run that completes: one that
     does not leaves it in place and keeps its own frames in OUT/<case name>.nc.part.
-    With SPHFLOW_OUTCOME set, the outcome is also written there as data (sphflow.outcome)."""
+    With SPHFLOW_OUTCOME set, the outcome is also written there as data (sphflow.run.outcome)."""
     from ..run.outcome import OutcomeRecorder
     from ..run.stopping import Interrupted, stop_if_asked, stop_on_signals
 
@@ -264,7 +264,7 @@ app.command()(cli_analysis.budget)
 def main() -> None:
     try:
         app()
-    except KeyboardInterrupt as exc:  # a stop signal outside a run's own handling (sphflow.stopping)
+    except KeyboardInterrupt as exc:  # a stop signal outside a run's own handling (sphflow.run.stopping)
         err.print(f"[red]interrupted[/]{f': {exc}' if str(exc) else ''}", soft_wrap=True)
         sys.exit(INTERRUPTED_EXIT)
     except Exception as exc:

@@ -1,6 +1,6 @@
 """Typer commands for what users do with a run: ``sphflow export``, ``sphflow plot``, ``sphflow schema``.
 
-Registered in :mod:`sphflow.cli` with ``app.command()(...)``. xarray, matplotlib and pyevtk are
+Registered in :mod:`sphflow.cli.app` with ``app.command()(...)``. xarray, matplotlib and pyevtk are
 imported inside the commands, so other commands do not pay for them. Bad input (a missing file,
 a file that is not a run dataset, a run without snapshots for ``export``) is one message and
 exit status 2.
@@ -72,7 +72,7 @@ def writable_file(option: str, path: Path, example: str) -> Path:
 
 
 def write_netcdf(ds, path: Path) -> Path:
-    """:func:`sphflow.output.write_dataset`, its temporary file removed if the write fails
+    """:func:`sphflow.io.output.write_dataset`, its temporary file removed if the write fails
     part-way (a full disk: exit 4, the target as it was)."""
     from ..io.output import write_dataset
 

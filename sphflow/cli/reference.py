@@ -1,6 +1,6 @@
 """``sphflow reference``: independent continuum reference solutions (needs the 'reference' extra).
 
-Registered in :mod:`sphflow.cli` as a sub-command group; scikit-fem loads only when a command runs.
+Registered in :mod:`sphflow.cli.app` as a sub-command group; scikit-fem loads only when a command runs.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Typer commands of the job runner: ``sphflow sweep``, ``sphflow status``, ``sphflow report``.
 
-Registered in :mod:`sphflow.cli` with ``app.command()(...)``. The sweep and the report are
+Registered in :mod:`sphflow.cli.app` with ``app.command()(...)``. The sweep and the report are
 imported inside the commands, so other commands do not pay for xarray and matplotlib.
 """
 from __future__ import annotations

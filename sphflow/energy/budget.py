@@ -3,7 +3,7 @@
 The ``energy_rates`` diagnostic records at every frame the terms into which the scheme splits
 d(E_k + E_el)/dt exactly (fluid-fluid pressure power and elastic rate cancel pair by pair; what
 is left is viscous dissipation, the walls' work, density diffusion and the body forces) and
-their integrals over every step of the run (sphflow/rate_integrals.py: as accurate as the
+their integrals over every step of the run (sphflow/energy/rate_integrals.py: as accurate as the
 integrator). These are set against the change of the energies read at the first and last
 frame; the residual is what the time integration leaves unaccounted. Beside them the table
 gives each term's trapezoid over the frames alone with Richardson's estimate of its error,

@@ -1,6 +1,6 @@
 """Checkpoints: the full state at an output time, so an interrupted run resumes exactly.
 
-Written at every frame, before the frame itself, through :mod:`sphflow.atomic` (a temporary
+Written at every frame, before the frame itself, through :mod:`sphflow.io.atomic` (a temporary
 file, fsync, rename), so a crash of the process or of the machine at any moment leaves either
 the previous checkpoint or the new one, never half of one. A run resumed from it repeats that frame and goes on bit for bit as if never
 stopped: the state is kept in its in-memory particle order and the neighbour list is rebuilt
@@ -109,7 +109,7 @@ def checkpoint_path(dataset: Path) -> Path:
 
 
 def remove_stale_temporaries(path: Path) -> None:
-    """Delete the temporary files of an atomic write of ``path`` (:mod:`sphflow.atomic`) left by a process
+    """Delete the temporary files of an atomic write of ``path`` (:mod:`sphflow.io.atomic`) left by a process
     killed inside it; call only while holding the dataset's lock, so no live writer owns them."""
     path = Path(path)
     for stale in path.parent.glob(f"{path.name}*.tmp"):

@@ -40,7 +40,7 @@ def choose(kind: str, ref: str, opts=None) -> Chosen:
 
 
 def default_term(kind: str, pressure_gradient: Chosen | None = None) -> Chosen:
-    """The built-in a case that names none gets (sphflow.terms): for the continuity term the
+    """The built-in a case that names none gets (sphflow.model.terms): for the continuity term the
     pressure gradient's energy partner, else (or if it has none) the table's default."""
     partner = pressure_gradient.plugin.energy_partner if kind == "continuity" else ""
     return choose(kind, partner or BY_KIND[kind].default)

@@ -1,7 +1,7 @@
 """Every refusal of a composed model: what makes a valid case one that cannot run sensibly.
 
 :func:`check` runs :data:`CHECKS` in order, each a function ``(model, start)`` that raises a
-located :class:`CaseError` (exit 2). :func:`sphflow.compose.compose` calls it last, so a composed
+located :class:`CaseError` (exit 2). :func:`sphflow.model.compose.compose` calls it last, so a composed
 Model is one that will run, and ``sphflow validate``, ``sphflow run`` and ``sphflow sweep``
 (which composes every run before the first starts) refuse exactly the same cases with the same
 message. Most checks read only the model; those about the initial particles (a wall moving
@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from ..loop.shifting import Shifter
 
 # At most this many time steps to t_end. With dt >= t_end / 1e9 at the start, the health check
-# of a collapsing step (dt < 1e-6 dt0, health.py) fires while dt >= 1e-15 t_end, i.e. while
+# of a collapsing step (dt < 1e-6 dt0, run/health.py) fires while dt >= 1e-15 t_end, i.e. while
 # t + dt still exceeds t in float64 (its spacing near t_end is 2.2e-16 t_end): the clock
 # always advances, so a run cannot spin in place. 1e9 steps are also more than any run on
 # one machine finishes (at 10 us a step, three hours even for a handful of particles).

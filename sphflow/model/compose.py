@@ -1,7 +1,7 @@
 """From a validated case to the model a run executes: plugins, derived numbers, chosen terms.
 
 The model names only the terms the case asks for: no body-force term without a force, no
-viscous term for nu = 0. :func:`compose` ends with :func:`sphflow.checks.check`, so a composed
+viscous term for nu = 0. :func:`compose` ends with :func:`sphflow.model.checks.check`, so a composed
 model is one that will run: every refusal of a case that cannot run sensibly is there, but for
 the few without which no model exists (the scene refusing its options, a periodic handler its
 period), raised here where the value is derived.
@@ -172,7 +172,7 @@ class Model:
         return min(float(self.n_particles), ball_volume(self.dim) * radius**self.dim)
 
     def neighbour_list_bytes(self) -> float:
-        """The int32 Verlet list, allocated 1.2 times the candidates (neighbors.py)."""
+        """The int32 Verlet list, allocated 1.2 times the candidates (loop/neighbors.py)."""
         return 4.0 * 1.2 * self.n_particles * self.neighbours_per_particle()
 
 

@@ -26,7 +26,7 @@ from .terms import TERMS
 GROUPS = {t.kind: t.group for t in TERMS}
 # What each group's registered object must be: an instance of a sphflow.plugin dataclass, an
 # object with every member of a protocol, or (integrators, which sphflow instantiates per run)
-# a class with them (sphflow/terms.py).
+# a class with them (sphflow/model/terms.py).
 CONTRACTS: dict[str, type] = {t.kind: t.contract for t in TERMS}
 REGISTERED_AS_CLASS = {t.kind for t in TERMS if t.as_class}
 

@@ -2,7 +2,7 @@
 
 The registry's groups and contracts, the case's plugin choices (and so the schema's), the
 composed model's terms, the scheme and the generated loop's imports are all read from ``TERMS``:
-adding a slot is one row here, the case model's field that holds it (config.py, checked against
+adding a slot is one row here, the case model's field that holds it (case/schema.py, checked against
 this table when it is imported) and the loop code that calls it.
 
 Light on purpose (no numba, no pydantic models of the case): the registry imports it.

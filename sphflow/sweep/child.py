@@ -1,6 +1,6 @@
 """One run of a sweep in a child process: ``python -m sphflow run`` with its output logged, within
 a timeout, with the stop signals passed on; how it ended comes back as the outcome record the
-child writes (:mod:`sphflow.outcome`), not from its log.
+child writes (:mod:`sphflow.run.outcome`), not from its log.
 
 Everything here runs in a pool or Dask worker, so it imports little: a timeout or a crash of the
 child then fails only that run, and the worker only waits for it.
@@ -160,7 +160,7 @@ def _wait(child: subprocess.Popen, timeout: float | None) -> int | None:
 
 
 def _outcome(job: Job, code: int | None) -> tuple[str, str]:
-    """(status, message) of the run from the outcome record its child wrote (sphflow.outcome);
+    """(status, message) of the run from the outcome record its child wrote (sphflow.run.outcome);
     without one that matches its exit code, the child was killed or did not get to its end."""
     if code is None:
         return FAILED, f"timed out after {job.timeout:g} s"

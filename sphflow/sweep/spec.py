@@ -74,7 +74,7 @@ class Sweep:
 
 
 class SweepFile(BaseModel):
-    """What a sweep file says, beside the case model it starts from (:class:`sphflow.config.Case`):
+    """What a sweep file says, beside the case model it starts from (:class:`sphflow.case.schema.Case`):
     the base case file, the overrides of every run (``set``) and the axes (each ``grid`` key, each
     ``zip`` group). :meth:`read` checks the file so that every message names it and the key, as
     the case's own messages do."""

@@ -14,7 +14,7 @@ consistency (3D): ..."``); ``operator_checks`` / ``kernel_checks`` return the in
 operator, integrator and boundary handler, with the option sets each declares in its
 ``conformance`` attribute (``python -m sphflow.testing`` prints it as a table).
 
-Operators are evaluated through the real generated pair loop (:func:`sphflow.rhs.evaluate`), so a
+Operators are evaluated through the real generated pair loop (:func:`sphflow.loop.rhs.evaluate`), so a
 check also proves the operator compiles into it; the pair function itself is called directly for
 the pair-symmetry checks. What is checked (PHYSICS.md 1, docs/plugins.md):
 

@@ -37,7 +37,7 @@ A free surface: at a surface grad C is the truncation of the kernel's support an
 the fluid, so -D grad C would push the surface particles out. With ``free_surface: true`` the
 core leaves the surface particles in place and removes the shift's normal component in the
 band within the kernel support of them (Lind et al. 2012, section 3; Sun et al. 2017's
-delta+-SPH); without it a case with a free surface is refused (sphflow/shifting.py).
+delta+-SPH); without it a case with a free surface is refused (sphflow/loop/shifting.py).
 """
 from typing import Literal
 
