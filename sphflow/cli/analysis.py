@@ -14,7 +14,7 @@ from rich.table import Table
 
 from ..case.overrides import parse_overrides
 from ..errors import CaseError
-from .console import bad_input, out as out_console, output_failed
+from .console import bad_input, out as out_console
 
 
 def budget(runs: List[Path] = typer.Argument(..., help="run datasets (.nc) that recorded energy, energy_budget "
@@ -65,7 +65,7 @@ def profile(
 ):
     """<div V> along the axis to the free surface at t = 0 for a series of h, and its 1/h scaling."""
     from ..analysis.profiles import plot_profiles, profile_dataset
-    from .outputs import writable_file, write_netcdf
+    from .outputs import writable_file, write_netcdf, write_plot
 
     writable_file("--out", out, "profile.nc")
     if plot is not None:
@@ -74,9 +74,4 @@ def profile(
         ds = profile_dataset(case, resolutions, viscous, parse_overrides(sets or []))
     out_console.print(slope_table(ds))
     print(write_netcdf(ds, out))
-    if plot is not None:
-        try:
-            plot_profiles(ds, plot)
-        except OSError as exc:  # the folder was writable: a full disk
-            output_failed(exc)
-        print(plot)
+    write_plot(plot_profiles, ds, plot)

@@ -22,7 +22,7 @@ from ..model.compose import Model, compose
 from ..case.schema import Case
 from ..case.load import load_case
 from ..case.overrides import parse_overrides
-from .console import bad_input, err, fail, internal_error, out, output_failed
+from .console import bad_input, err, fail, internal_error, out
 from ..errors import COMPLETED, EXIT, INTERRUPTED_EXIT, IO_ERROR, IO_FAILED, SHOW_TRACEBACK
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
@@ -246,12 +246,7 @@ def analyze_surface(
         cli_outputs.writable_file("--plot", plot, "surface.png")
     ds = surface_tensors(k, dim, np.linspace(0.0, k.support, points))
     print(cli_outputs.write_netcdf(ds, out_file))
-    if plot is not None:
-        try:
-            plot_surface_tensors(ds, plot)
-        except OSError as exc:  # the folder was writable: a full disk
-            output_failed(exc)
-        print(plot)
+    cli_outputs.write_plot(plot_surface_tensors, ds, plot)
 
 
 for command in (cli_runner.sweep, cli_runner.status, cli_runner.report, cli_outputs.export, cli_outputs.plot,

@@ -83,6 +83,18 @@ def write_netcdf(ds, path: Path) -> Path:
         output_failed(exc)
 
 
+def write_plot(draw, ds, path: Path | None) -> None:
+    """``draw(ds, path)`` and print the path (``--plot``, checked writable before the work); a
+    full disk there is an io_error (exit 4). Nothing without a path."""
+    if path is None:
+        return
+    try:
+        draw(ds, path)
+    except OSError as exc:  # the folder was writable: a full disk
+        output_failed(exc)
+    print(path)
+
+
 def _check_dims(run: Path, ds, expected: dict[str, tuple[str, ...]]) -> None:
     """Each variable of ``expected`` that ``ds`` has on those dimensions, else exit 2: the file
     is not a sphflow run, or was edited, and indexing it would fail somewhere inside."""
