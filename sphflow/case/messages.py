@@ -1,5 +1,6 @@
 """One message for a case pydantic refused: every problem located by file, line and dotted key
-(as the user wrote it), with what is allowed there; at most MAX_MESSAGE_LINES of them."""
+(as the user wrote it), with what is allowed there; at most MAX_MESSAGE_LINES of them. And
+:func:`refuse`, the same located form for what compose and the checks refuse."""
 from __future__ import annotations
 
 import difflib

@@ -10,6 +10,8 @@ from ..errors import CaseError
 
 
 def set_path(data: dict, path: list[str], value) -> None:
+    """Set ``value`` at ``path`` in a case's data: list items by index, and a plugin given by its
+    name alone becomes ``{name: ...}`` so one of its options can be set."""
     node = data
     for part in path[:-1]:
         if isinstance(node, list):
