@@ -122,7 +122,7 @@ def edited(snapshot_run: Path, folder: Path, how: str) -> Path:
     if how == "x without its dim axis":
         ds = ds.drop_vars("x").assign(x=ds["x"].isel(dim=0))
     elif how == "v transposed":
-        ds = ds.drop_vars("v").assign(v=ds["v"].transpose("particle", "time", "dim"))
+        ds = ds.drop_vars("v").assign(v=ds["v"].transpose("particle", "snapshot_time", "dim"))
     elif how == "a foreign file":
         ds = xr.Dataset({"x": (("time", "a", "b", "c"), ds["x"].values[..., None])}, coords={"time": ds.time.values})
     elif how == "energy over particles":

@@ -15,6 +15,7 @@ from typer.testing import CliRunner
 from sphflow.cli import outputs as cli_outputs
 from sphflow.model import registry
 from sphflow.case.load import load_case
+from sphflow.io.output import snapshots
 from sphflow.run.runs import run_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -64,7 +65,8 @@ def test_export_writes_a_pvd_time_series_of_the_snapshots(runs, tmp_path):
     assert pvd == tmp_path / "vtk" / "stretch.pvd"
     entries = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())
     with xr.open_dataset(runs[True]) as ds:
-        assert [float(t) for t, _ in entries] == pytest.approx(ds.time.values.tolist())
+        snaps = snapshots(ds)
+        assert [float(t) for t, _ in entries] == pytest.approx(snaps.snapshot_time.values.tolist())
         for k, (_, name) in enumerate(entries):
             vtu = pvd.parent / name
             head = vtu.read_bytes()[:4000].decode("latin-1")
@@ -72,7 +74,7 @@ def test_export_writes_a_pvd_time_series_of_the_snapshots(runs, tmp_path):
             for field in ("velocity", "speed", "rho", "p"):
                 assert f'Name="{field}"' in head
             points = appended_points(vtu)
-            np.testing.assert_array_equal(points[:, :2], ds.x.values[k])
+            np.testing.assert_array_equal(points[:, :2], snaps.x.values[k])
             assert (points[:, 2] == 0).all()
 
 
@@ -126,3 +128,44 @@ def test_schema_accepts_the_shipped_cases_and_rejects_mistakes():
                            ("pressure_gradient", "monaghann", False), ("continuity", {"name": "mass", "x": 1}, False)):
         named = {**case, "physics": {**case["physics"], key: value}}
         assert validator.is_valid(named) == ok, (key, value)
+
+
+# --- a dataset of the layout before snapshots had their own time axis --------------------------
+# written by sphflow at 94d1fed (the last commit with that layout): `sphflow run cases/stretch.yaml
+# --set discretization.resolution=6 --set time.t_end=0.02 --set output.every=0.01
+# --set output.snapshots=true --set output.snapshot_every=0.02`: frames at t = 0, 0.01, 0.02, its
+# snapshots on the frames' time at 0 and 0.02, NaN at 0.01
+OLD_LAYOUT = ROOT / "tests" / "data" / "snapshots_on_frames_94d1fed.nc"
+
+
+def test_the_old_layout_reads_as_snapshots_on_their_own_axis():
+    with xr.open_dataset(OLD_LAYOUT) as ds:
+        assert ds.x.dims == ("time", "particle", "dim") and np.isnan(ds.x.values[1]).all()  # the old layout
+        snaps = snapshots(ds)
+        assert snaps.x.dims == ("snapshot_time", "particle", "dim")
+        assert snaps.snapshot_time.values.tolist() == [0.0, 0.02]
+        np.testing.assert_array_equal(snaps.x.values, ds.x.values[[0, 2]])
+        np.testing.assert_array_equal(snaps.p.values, ds.p.values[[0, 2]])
+        assert (snaps.particle_set.values == 0).all()
+
+
+def test_export_and_plot_read_the_old_layout(tmp_path):
+    res = invoke("export", OLD_LAYOUT, "--vtk", tmp_path / "vtk")
+    assert res.exit_code == 0, res.output
+    entries = re.findall(r'timestep="([^"]+)"', Path(res.stdout.strip().splitlines()[-1]).read_text())
+    assert [float(t) for t in entries] == [0.0, 0.02]
+    res = invoke("plot", OLD_LAYOUT, "--out", tmp_path / "old.png", "--field", "p")
+    assert res.exit_code == 0 and "energy histories only" not in res.stderr, res.output
+
+
+def test_snapshots_have_their_own_time_axis(tmp_path):
+    """A snapshot interval that is not a multiple of the frames': snapshots at its multiples and
+    t_end, frames at theirs, each on its own axis with no fill between."""
+    case = load_case(ROOT / "cases" / "stretch.yaml", {
+        "discretization.resolution": 6, "time.t_end": 0.02, "output.every": 0.01, "output.snapshots": True,
+        "output.snapshot_every": 0.015})
+    with xr.open_dataset(run_case(case, tmp_path).path) as ds:
+        assert ds.time.values.tolist() == [0.0, 0.01, 0.02]
+        assert ds.snapshot_time.values.tolist() == [0.0, 0.015, 0.02]
+        assert np.isfinite(ds.x.values).all() and np.isfinite(ds.p.values).all()
+        assert not np.array_equal(ds.x.values[1], ds.x.values[0])

@@ -120,6 +120,21 @@ def test_a_stateful_integrator_resumes_bit_for_bit_from_a_sparser_checkpoint(tmp
         assert a.attrs["rhs_evaluations"] == b.attrs["rhs_evaluations"]
 
 
+def test_snapshots_off_the_frames_resume_bit_for_bit(tmp_path, monkeypatch):
+    """Snapshots every 0.025 s, frames every 0.01 s, checkpoints every third frame: the
+    checkpoint records how many snapshots were written, so the run killed after 8 frames resumes
+    from t = 0.06 (3 snapshots kept), lands on the snapshot times again and ends with the
+    uninterrupted dataset to the last bit, snapshots included."""
+    monkeypatch.setenv("HDF5_USE_FILE_LOCKING", "FALSE")
+    full, cut = killed_and_resumed(tmp_path, "--set", "output.snapshots=true", "--set", "output.snapshot_every=0.025",
+                                   "--set", "output.checkpoint_every=0.03")
+    with xr.open_dataset(full) as a, xr.open_dataset(cut) as b:
+        assert b.attrs["status"] == "completed" and a.sizes["time"] == b.sizes["time"] == 31
+        assert b.snapshot_time.values == pytest.approx([0.025 * k for k in range(13)])
+        xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
+        assert a.attrs["rhs_evaluations"] == b.attrs["rhs_evaluations"]
+
+
 def killed_and_resumed(tmp_path, *extra):
     """(dataset of the run never stopped, dataset of the same run killed after 8 frames and resumed)."""
     full = subprocess.run(_run_args(tmp_path / "full", *extra), capture_output=True, text=True, timeout=300)

@@ -153,9 +153,9 @@ class Output(Strict):
         default_factory=lambda: [PluginChoice(name=n) for n in ("energy", "dissipation", "momentum")]
     )
     snapshots: bool = Field(False, description="also record particle positions, velocities, density, pressure")
-    snapshot_every: Real | None = Field(None, gt=0, description="interval between snapshots [s], a whole multiple "
-                                                                "of output.every (default: every frame); frames "
-                                                                "between them hold no particle data (NaN)")
+    snapshot_every: Real | None = Field(None, gt=0, description="interval between snapshots [s], any interval "
+                                                                "(default: output.every); snapshots lie on their "
+                                                                "own time axis, snapshot_time, and t_end has one")
     checkpoint_every: Real | None = Field(None, gt=0, description="interval between checkpoints [s], a whole "
                                                                   "multiple of output.every (default: every frame); "
                                                                   "--resume goes back to the last one")

@@ -92,22 +92,21 @@ def _check_dims(run: Path, ds, expected: dict[str, tuple[str, ...]]) -> None:
                  f"a run writes it on ({', '.join(dims)})")
 
 
-def _snapshot_frames(run: Path, ds):
-    """Indices of the frames whose particle positions were written (all finite); exit 2 if the
-    snapshot variables are not on the dimensions a run writes them."""
-    import numpy as np
+def _snapshots(run: Path, ds):
+    """The run's particle snapshots on their own time axis (``io.output.snapshots``, which also
+    reads the layout before it), None if it kept none; exit 2 if they are not on the dimensions
+    a run writes them."""
+    from ..io.output import snapshots
 
-    from ..io.output import PARTICLE_DIM, SNAPSHOT_FIELDS
-
-    if "x" not in ds:
-        return []
-    _check_dims(run, ds, {"particle_set": (PARTICLE_DIM,), **{
-        name: ("time", PARTICLE_DIM, "dim") if vector else ("time", PARTICLE_DIM)
-        for name, (_, _, vector) in SNAPSHOT_FIELDS.items()}})
-    if "v" not in ds or not 1 <= ds.sizes["dim"] <= 3:
+    try:
+        snaps = snapshots(ds)
+    except ValueError as exc:
+        fail(f"{run}: not a sphflow run dataset: {exc}")
+    if snaps is None or snaps.sizes["snapshot_time"] == 0:
+        return None
+    if "v" not in snaps or not 1 <= snaps.sizes["dim"] <= 3:
         fail(f"{run}: not a sphflow run dataset: its snapshots need 'x' and 'v' in 1 to 3 dimensions")
-    x = ds["x"].values
-    return [k for k in range(x.shape[0]) if np.isfinite(x[k]).all()]
+    return snaps
 
 
 def _no_snapshots(run: Path) -> None:
@@ -129,22 +128,21 @@ def export(
     pressure); DIR/<run>.pvd lists them with their simulated times. A folder that cannot be
     written is refused before any file (exit 2); a write failing part-way, in a folder that
     could be written, is an I/O failure (exit 4), the frames before it kept."""
-    ds = _open_run(run)
-    frames = _snapshot_frames(run, ds)
-    if not frames:
+    snaps = _snapshots(run, _open_run(run))
+    if snaps is None:
         _no_snapshots(run)
     writable_folder("--vtk", vtk)
     stem = run.name[: -len(".nc")] if run.name.endswith(".nc") else run.stem
     try:
-        n, dim = _write_vtk(ds, frames, vtk, stem)
+        n, dim = _write_vtk(snaps, vtk, stem)
     except OSError as exc:  # a full disk, an I/O error; pyevtk's errors name no file
         output_failed(OSError(exc.errno, exc.strerror or str(exc), str(vtk)))
-    err.print(f"{len(frames)} frames of {n} particles ({dim}D) written to {vtk}")
+    err.print(f"{snaps.sizes['snapshot_time']} frames of {n} particles ({dim}D) written to {vtk}")
     print(vtk / f"{stem}.pvd")
 
 
-def _write_vtk(ds, frames: list[int], vtk: Path, stem: str) -> tuple[int, int]:
-    """One .vtu a frame, then the .pvd listing them; returns (particles, dimension). Each file
+def _write_vtk(snaps, vtk: Path, stem: str) -> tuple[int, int]:
+    """One .vtu a snapshot, then the .pvd listing them; returns (particles, dimension). Each file
     is written under a temporary name and renamed when whole, the .pvd last: a write that
     fails part-way leaves whole frames and no half-written file."""
     from pyevtk.vtk import VtkGroup
@@ -153,7 +151,7 @@ def _write_vtk(ds, frames: list[int], vtk: Path, stem: str) -> tuple[int, int]:
     group = None
     try:
         group = VtkGroup(str(part))
-        n, dim = _write_frames(ds, frames, vtk, stem, part, group)
+        n, dim = _write_frames(snaps, vtk, stem, part, group)
         group.save()
         move_into_place(Path(f"{part}.pvd"), vtk / f"{stem}.pvd")
     except OSError:
@@ -166,13 +164,14 @@ def _write_vtk(ds, frames: list[int], vtk: Path, stem: str) -> tuple[int, int]:
     return n, dim
 
 
-def _write_frames(ds, frames: list[int], vtk: Path, stem: str, part: Path, group) -> tuple[int, int]:
+def _write_frames(ds, vtk: Path, stem: str, part: Path, group) -> tuple[int, int]:
+    """``ds``: the snapshots, one .vtu each."""
     import numpy as np
     from pyevtk.hl import pointsToVTK
 
     x_all, v_all = ds["x"].values, ds["v"].values
     n, dim = x_all.shape[1], x_all.shape[2]
-    for k in frames:
+    for k in range(len(x_all)):
         pos = np.zeros((3, n))
         vel = np.zeros((3, n))
         pos[:dim] = x_all[k].T
@@ -186,11 +185,11 @@ def _write_frames(ds, frames: list[int], vtk: Path, stem: str, part: Path, group
                 data[name] = np.ascontiguousarray(ds[name].values[k], dtype=np.float64)
         if "particle_set" in ds:  # 0 fluid, 1.. walls (flag_meanings): threshold it in ParaView
             data["particle_set"] = np.ascontiguousarray(ds["particle_set"].values, dtype=np.float64)
-        if "free_surface" in ds:  # per frame: 0 inside, 1 near the free surface, 2 on it (flag_meanings)
+        if "free_surface" in ds:  # per snapshot: 0 inside, 1 near the free surface, 2 on it (flag_meanings)
             data["free_surface"] = np.ascontiguousarray(ds["free_surface"].values[k], dtype=np.float64)
         frame = vtk / f"{stem}_{k:04d}.vtu"
         move_into_place(Path(pointsToVTK(str(part), *(np.ascontiguousarray(c) for c in pos), data=data)), frame)
-        group.addFile(filepath=str(frame), sim_time=float(ds["time"].values[k]))
+        group.addFile(filepath=str(frame), sim_time=float(ds["snapshot_time"].values[k]))
     return n, dim
 
 
@@ -234,12 +233,12 @@ def plot(
     if out.suffix.lower().lstrip(".") not in supported:
         fail(f"--out {out}: unknown image format '{out.suffix}'; use one of {', '.join('.' + s for s in sorted(supported))}")
     ds = _open_run(run)
-    frames = _snapshot_frames(run, ds)
+    snaps = _snapshots(run, ds)
     t = ds["time"].values
     energy = [v for v in ("kinetic_energy", "kinetic_energy_exact") if v in ds]
     rates = [v for v in ("dEk_dt", "viscous_power", "dissipation_2muDD", "dissipation_mu_gradu2", "dEk_dt_exact") if v in ds]
     _check_dims(run, ds, {name: ("time",) for name in energy + rates})
-    panels = (1 if energy else 0) + (1 if rates else 0) + (1 if frames else 0)
+    panels = (1 if energy else 0) + (1 if rates else 0) + (1 if snaps is not None else 0)
     if panels == 0:
         fail(f"{run}: nothing to plot (no energy diagnostics and no particle snapshots)")
     fig = plt.figure(figsize=(5.2 * panels, 4.4), layout="constrained")
@@ -252,13 +251,13 @@ def plot(
                 ax.plot(t, ds[name].values, "--" if name.endswith("_exact") else "-", label=name)
             ax.set(xlabel="t [s]", ylabel=f"{quantity} [{ds[names[0]].attrs.get('units', '')}]", title=title)
             ax.legend(fontsize="small")
-    if frames:
+    if snaps is not None:
         i += 1
-        k = frames[-1]
-        if field in ("rho", "p") and field not in ds:
+        k = snaps.sizes["snapshot_time"] - 1
+        if field in ("rho", "p") and field not in snaps:
             fail(f"--field {field}: the run did not record it")
-        values, label = _field_values(ds, k, field)
-        x = ds["x"].values[k]
+        values, label = _field_values(snaps, k, field)
+        x = snaps["x"].values[k]
         dim = x.shape[1]
         if dim == 3:
             ax = fig.add_subplot(1, panels, i, projection="3d")
@@ -268,14 +267,14 @@ def plot(
             ax = fig.add_subplot(1, panels, i)
             y = x[:, 1] if dim == 2 else np.zeros(len(x))
             size = max(1.0, min(30.0, 6e4 / max(len(x), 1) ** 1.0))
-            fluid = ds["particle_set"].values == 0 if "particle_set" in ds else np.ones(len(x), bool)
+            fluid = snaps["particle_set"].values == 0 if "particle_set" in snaps else np.ones(len(x), bool)
             if not fluid.all():  # walls in grey, so the fluid's colour scale is its own
                 ax.scatter(x[~fluid, 0], y[~fluid], c="0.6", s=size, marker="s", linewidths=0, label="walls")
             sc = ax.scatter(x[fluid, 0], y[fluid], c=values[fluid], s=size, cmap="viridis", linewidths=0)
             ax.set(xlabel="x [m]", ylabel="y [m]" if dim == 2 else "")
             ax.set_aspect("equal" if dim == 2 else "auto")
         fig.colorbar(sc, ax=ax, label=label, shrink=0.85)
-        ax.set_title(f"particles at t = {t[k]:.4g} s")
+        ax.set_title(f"particles at t = {snaps['snapshot_time'].values[k]:.4g} s")
     else:
         err.print(f"{run}: no particle snapshots (output.snapshots: false): energy histories only")
     fig.suptitle(f"{ds.attrs.get('title', run.name)} ({ds.attrs.get('status', '?')})")

@@ -22,9 +22,10 @@ import numpy as np
 from .atomic import replacing
 from ..errors import CaseError
 
-FORMAT = 3  # bump when the fields change: an older file is then refused, not misread
+FORMAT = 4  # bump when the fields change: an older file is then refused, not misread
 _STATE = "integrator_"  # prefix of the integrator's state arrays in the file
-_SCALARS = {"t": float, "steps": int, "next_target": int, "frame_index": int, "rhs_evaluations": int,
+_SCHEDULE = "schedule_"  # prefix of each time schedule's count
+_SCALARS = {"t": float, "steps": int, "frame_index": int, "rhs_evaluations": int,
             "wall_time_s": float, "dt0": float, "case_yaml": str,
             "list_builds": int}
 
@@ -37,7 +38,6 @@ class CheckpointDamaged(CaseError):
 class Checkpoint:
     t: float
     steps: int
-    next_target: int  # index k of the next output time k * output.every
     frame_index: int  # index of the frame written at t
     rhs_evaluations: int
     wall_time_s: float  # of the run so far, so a resumed run reports its whole cost
@@ -52,10 +52,12 @@ class Checkpoint:
     list_builds: int = 0  # neighbour-list builds before this frame's (set by runs.run_case)
     rate_integrals: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the energy budget's, if kept
     integrator: dict[str, np.ndarray] = field(default_factory=dict)  # what the integrator carries over
+    schedules: dict[str, int] = field(default_factory=dict)  # each time schedule's count before t (frames, snapshots)
 
     def _arrays(self) -> dict[str, np.ndarray]:
-        arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self) if f.name != "integrator"}
+        arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self) if f.name not in _PREFIXED}
         arrays.update({_STATE + name: np.asarray(a) for name, a in self.integrator.items()})
+        arrays.update({_SCHEDULE + name: np.asarray(count) for name, count in self.schedules.items()})
         return arrays
 
     def save(self, path: Path) -> None:
@@ -74,8 +76,8 @@ class Checkpoint:
                 version = int(data["format"]) if "format" in data.files else None
                 if version != FORMAT:
                     raise _damaged(path, f"format {version}, this sphflow reads format {FORMAT}")
-                arrays = {f.name: data[f.name] for f in fields(cls) if f.name != "integrator"}
-                arrays.update({k: data[k] for k in data.files if k.startswith(_STATE)})
+                arrays = {f.name: data[f.name] for f in fields(cls) if f.name not in _PREFIXED}
+                arrays.update({k: data[k] for k in data.files if k.startswith((_STATE, _SCHEDULE))})
                 stored = str(data["sha256"])
         except CheckpointDamaged:
             raise
@@ -85,8 +87,12 @@ class Checkpoint:
         if _digest(arrays) != stored:
             raise _damaged(path, "its contents do not match their checksum")
         state = {k[len(_STATE):]: v for k, v in arrays.items() if k.startswith(_STATE)}
-        return cls(**{k: (_SCALARS[k](v) if k in _SCALARS else v) for k, v in arrays.items() if not k.startswith(_STATE)},
-                   integrator=state)
+        schedules = {k[len(_SCHEDULE):]: int(v) for k, v in arrays.items() if k.startswith(_SCHEDULE)}
+        return cls(**{k: (_SCALARS[k](v) if k in _SCALARS else v) for k, v in arrays.items()
+                      if not k.startswith((_STATE, _SCHEDULE))}, integrator=state, schedules=schedules)
+
+
+_PREFIXED = ("integrator", "schedules")  # the dict fields, stored one array per key under a prefix
 
 
 def _digest(arrays: dict[str, np.ndarray]) -> str:

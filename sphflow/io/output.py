@@ -18,6 +18,7 @@ from ..errors import RUNNING, CaseError
 from ..plugin import Variable
 
 PARTICLE_DIM = "particle"  # the dimension of every per-particle variable (snapshots, set flags)
+SNAPSHOT_TIME = "snapshot_time"  # the snapshots' own time axis (before issue 19 they were on the frames' "time")
 SNAPSHOT_FIELDS = {
     "x": ("m", "particle position", True),
     "v": ("m s-1", "particle velocity", True),
@@ -34,8 +35,9 @@ class Recorder:
         file, which goes back to ``.part``) and write on from the frame its checkpoint names.
         ``particle_sets``: (set index per particle, in snapshot order; set names), written with
         the snapshots as the CF flag variable ``particle_set``. ``surface_flags``: the snapshots
-        also hold ``free_surface``, per frame, the free surface a shift detected (0 inside, 1 within
-        the kernel support of the surface, 2 on it; walls 0)."""
+        also hold ``free_surface``, per snapshot, the free surface a shift detected (0 inside, 1 within
+        the kernel support of the surface, 2 on it; walls 0). Snapshots lie on their own time axis,
+        ``snapshot_time``; read them with :func:`snapshots`."""
         self.path = Path(path)
         self.part = part_path(self.path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -61,8 +63,11 @@ class Recorder:
             n, dim = snapshot_shape
             self.ds.createDimension(PARTICLE_DIM, n)
             self.ds.createDimension("dim", dim)
+            self.ds.createDimension(SNAPSHOT_TIME, None)
+            ts = self.ds.createVariable(SNAPSHOT_TIME, "f8", (SNAPSHOT_TIME,))
+            ts.units, ts.long_name = "s", "simulated time of the particle snapshots"
             for name, (units, long_name, vector) in SNAPSHOT_FIELDS.items():
-                dims = ("time", PARTICLE_DIM, "dim") if vector else ("time", PARTICLE_DIM)
+                dims = (SNAPSHOT_TIME, PARTICLE_DIM, "dim") if vector else (SNAPSHOT_TIME, PARTICLE_DIM)
                 nc = self.ds.createVariable(name, "f8", dims, zlib=True, complevel=1, fill_value=np.nan)
                 nc.units, nc.long_name = units, long_name
             if particle_sets is not None:
@@ -73,7 +78,7 @@ class Recorder:
                 nc.flag_values = np.arange(len(names), dtype=np.int8)
                 nc.flag_meanings = " ".join(names)
             if surface_flags:
-                nc = self.ds.createVariable("free_surface", "i1", ("time", PARTICLE_DIM), fill_value=np.int8(-1))
+                nc = self.ds.createVariable("free_surface", "i1", (SNAPSHOT_TIME, PARTICLE_DIM), fill_value=np.int8(-1))
                 nc.long_name = "free surface as particle shifting detected it (kernel sum below its threshold)"
                 nc.flag_values = np.arange(3, dtype=np.int8)
                 nc.flag_meanings = "inside near_surface on_surface"
@@ -91,16 +96,23 @@ class Recorder:
     def frames(self) -> int:
         return len(self.ds.dimensions["time"])
 
-    def append(self, t: float, values: dict[str, float], snapshot: dict[str, np.ndarray] | None = None,
-               index: int | None = None) -> None:
+    @property
+    def snapshot_count(self) -> int:
+        return len(self.ds.dimensions[SNAPSHOT_TIME]) if SNAPSHOT_TIME in self.ds.dimensions else 0
+
+    def append(self, t: float, values: dict[str, float], index: int | None = None) -> None:
         """Write frame ``index`` (default: the next one) and sync it to disk."""
         k = self.frames if index is None else index
         self.ds["time"][k] = t
         for name, value in values.items():
             self.ds[name][k] = value
-        if self.snapshots and snapshot is not None:
-            for name, arr in snapshot.items():
-                self.ds[name][k] = arr
+        self.ds.sync()
+
+    def append_snapshot(self, t: float, snapshot: dict[str, np.ndarray], index: int) -> None:
+        """Write snapshot ``index`` (the particles at t) and sync it to disk."""
+        self.ds[SNAPSHOT_TIME][index] = t
+        for name, arr in snapshot.items():
+            self.ds[name][index] = arr
         self.ds.sync()
 
     def _set_attrs(self, attrs: dict) -> None:
@@ -159,3 +171,29 @@ def write_dataset(ds, path: Path) -> Path:
     part = path.with_name(path.name + ".part")
     ds.to_netcdf(part)
     return move_into_place(part, path)
+
+
+def snapshots(ds):
+    """The particle snapshots of the run dataset ``ds`` (xarray) on their own time axis
+    ``snapshot_time``, with ``particle_set``; None if the run kept none. A dataset written before
+    snapshots had their own axis (issue 19) held them on the frames' ``time``, NaN at the frames
+    between them: its snapshots are those frames whose positions are all finite.
+
+    ValueError if a snapshot variable is not on the dimensions a run writes it on (an edited
+    file, or not a run dataset): indexing it would fail somewhere inside."""
+    if "x" not in ds:
+        return None
+    axis = SNAPSHOT_TIME if SNAPSHOT_TIME in ds["x"].dims else "time"
+    expected = {"particle_set": (PARTICLE_DIM,), "free_surface": (axis, PARTICLE_DIM), **{
+        name: (axis, PARTICLE_DIM, "dim") if vector else (axis, PARTICLE_DIM)
+        for name, (_, _, vector) in SNAPSHOT_FIELDS.items()}}
+    for name, dims in expected.items():
+        if name in ds and ds[name].dims != dims:
+            raise ValueError(f"'{name}' has dimensions ({', '.join(ds[name].dims)}), a run writes it on "
+                             f"({', '.join(dims)})")
+    snaps = ds[[name for name in expected if name in ds]]
+    if axis == SNAPSHOT_TIME:
+        return snaps
+    x = snaps["x"].values
+    written = np.flatnonzero(np.isfinite(x.reshape(len(x), -1)).all(axis=1))
+    return snaps.isel(time=written).rename({"time": SNAPSHOT_TIME})

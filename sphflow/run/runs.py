@@ -22,7 +22,8 @@ from ..io.outdir import (SLACK_BYTES, OutputFailed, dataset_lock, ensure_room, f
 from ..io.output import Recorder, part_path, run_state
 from ..plugin import Frame
 from .progress import ProgressFile, progress_path
-from .simulation import Outcome, Simulation
+from .schedules import TimeInterval
+from .simulation import Callback, Event, Outcome, Simulation
 
 
 @dataclass
@@ -185,10 +186,12 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
         free = free_bytes(dataset.parent) / 1024
         raise CaseError(f"--out {dataset.parent}: cannot write {dataset.name}.part ({exc}; {free:.0f} KiB free "
                         "there); name a folder you can write to") from None
-    if checkpoint is not None and recorder.frames < checkpoint.frame_index:
+    if checkpoint is not None and (recorder.frames < checkpoint.frame_index
+                                   or recorder.snapshot_count < checkpoint.schedules.get("snapshots", 0)):
         recorder.abandon()
-        raise CaseError(f"--resume: {recorder.part} holds {recorder.frames} frames, its checkpoint goes on from "
-                        f"frame {checkpoint.frame_index}; delete both and run again without --resume")
+        raise CaseError(f"--resume: {recorder.part} holds {recorder.frames} frames and {recorder.snapshot_count} "
+                        f"snapshots, its checkpoint goes on from frame {checkpoint.frame_index} and snapshot "
+                        f"{checkpoint.schedules.get('snapshots', 0)}; delete both and run again without --resume")
     ckpt = checkpoint_path(dataset)
     frame_bytes = _frame_bytes(model, P.n, P.dim, case.output.snapshots)
     progress = {"steps": checkpoint.steps if checkpoint else 0, "t": checkpoint.t if checkpoint else 0.0,
@@ -210,21 +213,13 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
         if on_step is not None:
             on_step(t, steps)
 
-    snapshot_every = max(1, round((case.output.snapshot_every or case.output.every) / case.output.every))
-
     def on_frame(frame: Frame, index: int) -> None:
         values = {}
         for diag, opts in _diagnostics(model):
             values.update(diag.compute(frame, opts))
-        snapshot = None
-        if case.output.snapshots and (index % snapshot_every == 0 or frame.t >= case.time.t_end):
-            order = P.in_creation_order()
-            snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.rhs_fn.p[order]}
-            if sim.detects_free_surface:
-                snapshot["free_surface"] = sim.free_surface_zone()[order]
         ensure_room(dataset.parent, frame_bytes, recorder.part, index, frame.t)  # also where no checkpoint comes
         try:
-            recorder.append(frame.t, values, snapshot, index)
+            recorder.append(frame.t, values, index)
         except (OSError, RuntimeError) as exc:  # netCDF reports a full disk as "NetCDF: HDF error"
             raise OutputFailed(recorder.part, str(exc), index, frame.t) from None
         progress["frames"] = index + 1
@@ -233,8 +228,22 @@ def _run_locked(case: Case, dataset: Path, on_step, should_stop, resume: bool, o
         except OSError as exc:
             raise OutputFailed(progress_file.path, exc.strerror or str(exc), index + 1, frame.t) from None
 
+    snapshot_times = TimeInterval(case.output.snapshot_every or case.output.every, case.time.t_end)
+
+    def on_snapshot(ev: Event) -> None:
+        order = P.in_creation_order()
+        snapshot = {"x": P.x[order], "v": P.v[order], "rho": P.rho[order], "p": sim.rhs_fn.p[order]}
+        if sim.detects_free_surface:
+            snapshot["free_surface"] = sim.free_surface_zone()[order]
+        ensure_room(dataset.parent, frame_bytes, recorder.part, progress["frames"], ev.t)
+        try:
+            recorder.append_snapshot(ev.t, snapshot, snapshot_times.count)
+        except (OSError, RuntimeError) as exc:
+            raise OutputFailed(recorder.part, str(exc), progress["frames"], ev.t) from None
+
+    snapshots = [Callback("snapshots", snapshot_times, on_snapshot)] if case.output.snapshots else []
     try:
-        outcome = sim.run(on_frame, stepped, should_stop, on_checkpoint, checkpoint)
+        outcome = sim.run(on_frame, stepped, should_stop, on_checkpoint, checkpoint, snapshots)
     except OutputFailed as failure:
         wall = time.perf_counter() - start + earlier
         result = _stop_on_io_error(failure, recorder, progress["saved"], sim, wall, progress["steps"], earlier_builds)

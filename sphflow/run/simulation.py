@@ -3,8 +3,9 @@
 The right-hand side is one call into the generated pair loop (continuity, pressure, viscous
 term, density diffusion, wall pass) plus the body forces the case names; the integrator plugin
 calls it once per stage and advances the fluid rows only (walls do not move). Output frames are
-taken at exact multiples of ``output.every``: the step before a frame is shortened to land on
-it, so runs of a sweep share their sample times. Frames, health and energy checks see the fluid.
+taken at exact multiples of ``output.every`` (snapshots at their own interval): the step before
+one is shortened to land on it, so runs of a sweep share their sample times. Frames, health and
+energy checks see the fluid.
 """
 from __future__ import annotations
 
@@ -27,38 +28,33 @@ from ..plugin import Frame
 from ..energy.rate_integrals import SHIFTING_TERMS, RateIntegrals
 from ..loop.rhs import Physics, RightHandSide
 from ..loop.shifting import Shifter
+from .schedules import EveryNth, EveryStep, TimeInterval, landing
 from .stopping import stop_if_asked
 
 log = logging.getLogger("sphflow.setup")  # the set-up stages, which the CLI shows on a terminal
 REORDER_EVERY = 50  # steps between re-sorts of the particle arrays by cell (memory locality)
-FRAME_ROUNDING = 1e-9  # output times within this fraction of output.every of t_end are t_end
 
 
 @dataclass(frozen=True)
 class Event:
-    """When a callback runs: the time, step count, last step, frame index (of the next frame
-    for a step callback), whether it is the final frame, right-hand sides so far."""
+    """When a callback runs: the time, step count, last step (0 at a landing), right-hand sides
+    so far and, at a landing, the fluid there (one fresh right-hand side)."""
 
     t: float
     steps: int
     dt: float
-    index: int
-    final: bool
     evaluations: int
+    frame: Frame | None = None
 
 
 @dataclass(frozen=True)
 class Callback:
-    """Something the time loop runs on a schedule: after every step or at every frame."""
+    """Something the time loop runs on a schedule (schedules.py): after every step, or at the
+    times the loop lands on (a :class:`TimeInterval`, or every n-th time of one)."""
 
     name: str
-    when: str  # "step" | "frame"
+    schedule: EveryStep | TimeInterval | EveryNth
     act: Callable[[Event], None]
-
-
-def _frames_between(interval: float | None, every: float) -> int:
-    """An output interval as a whole number of frames (compose checked it is one)."""
-    return 1 if interval is None else max(1, round(interval / every))
 
 
 @dataclass
@@ -213,9 +209,9 @@ class Simulation:
         e = self._energies_now()
         return float(e["kinetic"] + e["elastic"] + e["potential"])
 
-    def default_checks(self, box: np.ndarray, dt0: float) -> list[Callback]:
+    def default_checks(self, box: np.ndarray, dt0: float, frames: TimeInterval) -> list[Callback]:
         """The health checks every run has (health.py): the state after each step, the
-        mechanical energy at each frame where the scheme keeps it from rising."""
+        mechanical energy at each of the ``frames`` where the scheme keeps it from rising."""
         h = self.model.case.health
         monitor = HealthMonitor(self.model.case.fluid.rho0, h.max_density_deviation, h.max_extent_growth, box, dt0)
         fl = self.particles.fluid
@@ -229,7 +225,18 @@ class Simulation:
             if value is not None:  # less what shifting changed: its corrections are not the scheme's dynamics
                 monitor.check_energy(value - self.shifted)
 
-        return [Callback("health", "step", state), Callback("energy check", "frame", energy)]
+        return [Callback("health", EveryStep(), state), Callback("energy check", EveryNth(frames, 1), energy)]
+
+    def _checkpoint(self, ev: Event, dt0: float, box: np.ndarray, timed: dict[str, TimeInterval]) -> Checkpoint:
+        """The state at landing ``ev`` and each time schedule's count before it, so a run resumed
+        from it lands there again and runs what was due there."""
+        P = self.particles
+        return Checkpoint(t=ev.t, steps=ev.steps, frame_index=timed["frames"].count, rhs_evaluations=ev.evaluations,
+                          wall_time_s=0.0, dt0=dt0, x0_box=box, x=P.x, v=P.v, rho=P.rho, m=P.m, pid=P.pid,
+                          case_yaml=self.model.case.to_yaml(),
+                          schedules={name: s.count for name, s in timed.items()},
+                          rate_integrals=np.zeros(0) if self.integrals is None else self.integrals.total,
+                          integrator={k: a.copy() for k, a in self.integrator.state().items()})
 
     # -----------------------------------------------------------------------------------------
     def run(
@@ -239,12 +246,15 @@ class Simulation:
         should_stop: Callable[[], bool] = lambda: False,
         on_checkpoint: Callable[[Checkpoint], None] | None = None,
         resume: Checkpoint | None = None,
+        callbacks: list[Callback] = (),
     ) -> Outcome:
-        """Advance to t_end. The loop only steps; what happens around the steps are callbacks
-        on a schedule: the health checks after every step and at every frame (the default
-        checks), ``on_checkpoint`` at every ``output.checkpoint_every`` and ``on_frame(frame,
-        index)`` at t = 0, every ``output.every`` and t_end (in that order at a frame, so a
-        frame is written only after it passed the checks). ``resume`` restarts from a checkpoint.
+        """Advance to t_end. The loop only steps and lands: each time schedule (schedules.py)
+        names its next time, the loop steps towards the earliest, lands on it and runs every
+        callback due there, in this order: the health checks (the state after every step, the
+        energy at every frame), ``on_checkpoint`` at every ``output.checkpoint_every``,
+        ``on_frame(frame, index)`` at t = 0, every ``output.every`` and t_end, then ``callbacks``
+        (the caller's, e.g. the snapshot writer), so a frame is written only after it passed the
+        checks. ``resume`` restarts from a checkpoint: its state and each schedule's count.
 
         ``should_stop`` is polled before and after every right-hand-side evaluation, so a
         signal ends the run within one evaluation, never in the middle of writing a frame: the
@@ -253,55 +263,52 @@ class Simulation:
         self._should_stop = should_stop
         case = self.model.case
         t_end, every = case.time.t_end, case.output.every
-        checkpoint_every = _frames_between(case.output.checkpoint_every, every)
+        frames = TimeInterval(every, t_end)
         P = self.particles
         if resume is None:
-            t, steps, k, index = 0.0, 0, 1, 0
+            t, steps = 0.0, 0
             dt0 = min(self.dt_limits().values())
             xf = P.x[P.fluid]
             box = np.array([xf.min(axis=0), xf.max(axis=0)]) if P.n_fluid else np.zeros((2, P.dim))
         else:
-            t, steps, k, index, dt0, box = (resume.t, resume.steps, resume.next_target, resume.frame_index,
-                                            resume.dt0, resume.x0_box)
+            t, steps, dt0, box = resume.t, resume.steps, resume.dt0, resume.x0_box
             P.x, P.v, P.rho, P.m, P.pid = resume.x, resume.v, resume.rho, resume.m, resume.pid
             self.integrator.load_state(resume.integrator) if resume.integrator else None
             self.rhs_fn.evaluations = resume.rhs_evaluations
             if self.integrals is not None:
                 self.integrals.restore(resume.rate_integrals)
 
-        def checkpoint(ev: Event) -> None:
-            if on_checkpoint is not None and (ev.index % checkpoint_every == 0 or ev.final):
-                on_checkpoint(Checkpoint(t=t, steps=steps, next_target=k, frame_index=ev.index,
-                                         rhs_evaluations=ev.evaluations, wall_time_s=0.0,
-                                         dt0=dt0, x0_box=box,
-                                         x=P.x, v=P.v, rho=P.rho, m=P.m, pid=P.pid, case_yaml=case.to_yaml(),
-                                         rate_integrals=np.zeros(0) if self.integrals is None else self.integrals.total,
-                                         integrator={k: a.copy() for k, a in self.integrator.state().items()}))
+        everything = self.default_checks(box, dt0, frames)
+        if on_checkpoint is not None:
+            every_nth = 1 if case.output.checkpoint_every is None else max(1, round(case.output.checkpoint_every / every))
+            everything.append(Callback("checkpoint", EveryNth(frames, every_nth),
+                                       lambda ev: on_checkpoint(self._checkpoint(ev, dt0, box, timed))))
+        everything += [Callback("frames", frames, lambda ev: on_frame(ev.frame, frames.count)), *callbacks]
+        timed = {c.name: c.schedule for c in everything if isinstance(c.schedule, TimeInterval)}  # frames first
+        if resume is not None:
+            for name, schedule in timed.items():
+                schedule.count = resume.schedules[name]
+        step_callbacks = [c for c in everything if isinstance(c.schedule, EveryStep)]
+        landing_callbacks = [c for c in everything if not isinstance(c.schedule, EveryStep)]
 
-        def emit() -> None:
-            nonlocal index
+        def land() -> None:
+            due = [c for c in landing_callbacks if c.schedule.due(t)]
             self.rhs_fn.neighbours.invalidate()  # the same list in a resumed run
-            before = self.rhs_fn.evaluations  # a resumed run repeats this frame's evaluation
-            frame = self.frame(t)
-            event = Event(t, steps, 0.0, index, t >= t_end, before)
-            for callback in frame_callbacks:
+            before = self.rhs_fn.evaluations  # a resumed run repeats this landing's evaluation
+            event = Event(t, steps, 0.0, before, self.frame(t))
+            for callback in due:
                 callback.act(event)
-            on_frame(frame, index)
-            index += 1
+            for schedule in {id(c.schedule): c.schedule for c in due}.values():
+                schedule.advance()
 
         periodic = bool(np.any(self.period > 0))
         try:
-            callbacks = self.default_checks(box, dt0) + [Callback("checkpoint", "frame", checkpoint)]
-            step_callbacks = [c for c in callbacks if c.when == "step"]
-            frame_callbacks = [c for c in callbacks if c.when == "frame"]
-            evaluations = self.rhs_fn.evaluations  # restored if the frame or step under way is abandoned
-            log.info("the first neighbour list and frame %d", index)
-            emit()
+            evaluations = self.rhs_fn.evaluations  # restored if the landing or step under way is abandoned
+            log.info("the first neighbour list and frame %d", frames.count)
+            land()
             while t < t_end:
                 evaluations = self.rhs_fn.evaluations
-                target = min(k * every, t_end)
-                if t_end - target <= FRAME_ROUNDING * every:
-                    target = t_end  # k * every short of t_end by rounding only: one frame, not a sliver step
+                target = landing(list(timed.values()))
                 dt = _step_towards(min(self.dt_limits().values()), target - t)
                 fl = P.fluid
                 self.integrator.step(t, dt, P.x[fl], P.v[fl], P.rho[fl], self.rhs)
@@ -315,16 +322,15 @@ class Simulation:
                 steps += 1
                 t = t_next
                 for callback in step_callbacks:
-                    callback.act(Event(t, steps, dt, index, False, self.rhs_fn.evaluations))
+                    callback.act(Event(t, steps, dt, self.rhs_fn.evaluations))
                 if steps % REORDER_EVERY == 0:
                     self.integrator.permute(P.permute(self.rhs_fn.neighbours.cells.order))
                     self.rhs_fn.neighbours.invalidate()
                 if on_step is not None:
                     on_step(t, steps)
                 if t >= target:
-                    k += 1
                     evaluations = self.rhs_fn.evaluations
-                    emit()
+                    land()
                 if should_stop():
                     return Outcome(INTERRUPTED, f"stopped on request at t = {t:.6g} s, step {steps}", t, steps)
         except _StepAbandoned:

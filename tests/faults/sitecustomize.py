@@ -14,11 +14,11 @@ if _spec:
 
         _append = output.Recorder.append
 
-        def _failing_append(self, t, values, snapshot=None, index=None):
+        def _failing_append(self, t, values, index=None):
             if index == _frame:
                 self.ds["time"][index] = t  # a frame begun, as a write cut short leaves it
                 raise RuntimeError("NetCDF: HDF error")
-            return _append(self, t, values, snapshot, index)
+            return _append(self, t, values, index)
 
         output.Recorder.append = _failing_append
     elif _layer == "checkpoint":
