@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from sphflow.io.output import snapshots
+
 HERE = Path(__file__).resolve().parents[1]
 # (label, case file, --set overrides): short runs that cover every term the old core had. Each
 # tree runs the case file as it ships it; a list of two lists gives the old and the new tree's
@@ -70,15 +72,25 @@ def run(tree: Path | None, case: str, sets: list[str], out: Path) -> Path:
     return out / "cmp.nc"
 
 
+def _recorded(ds: xr.Dataset) -> dict[str, np.ndarray]:
+    """Every recorded array by name: the frames' variables and the snapshots (through
+    ``snapshots``, so a tree that wrote them on the frames' time axis compares with one that
+    writes them on their own), the snapshots' times as ``snapshot_time``."""
+    snaps = snapshots(ds)
+    frames = {name: var.values for name, var in ds.data_vars.items() if snaps is None or name not in snaps}
+    return frames if snaps is None else {**frames, **{name: snaps[name].values for name in snaps.variables}}
+
+
 def compare(old: Path, new: Path) -> tuple[int, list[str]]:
     """(variables compared, lines about those that differ)."""
     lines = []
-    with xr.open_dataset(old) as a, xr.open_dataset(new) as b:
-        names = sorted(set(a.data_vars) & set(b.data_vars))
-        for missing in sorted(set(a.data_vars) ^ set(b.data_vars)):
+    with xr.open_dataset(old) as a_file, xr.open_dataset(new) as b_file:
+        a, b = _recorded(a_file), _recorded(b_file)
+        names = sorted(set(a) & set(b))
+        for missing in sorted(set(a) ^ set(b)):
             lines.append(f"    {missing}: only in the {'old' if missing in a else 'new'} dataset")
         for name in names:
-            x, y = a[name].values, b[name].values
+            x, y = a[name], b[name]
             if x.shape != y.shape:
                 lines.append(f"    {name}: shapes {x.shape} and {y.shape}")
             elif not np.array_equal(x, y, equal_nan=True):

@@ -36,6 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
+from sphflow.io.output import snapshots
+
 ROOT = Path(__file__).resolve().parents[1]
 SPHFLOW = Path(sys.executable).with_name("sphflow")
 SQUARE = ROOT / "cases/extremes/square.yaml"
@@ -162,11 +164,11 @@ class Result:
         return self.verdict in wanted
 
 
-def _energies(ds, beta: float | None):
-    """(E_k, E, E_e) per frame from the snapshots: E = E_k + E_e (+ E_g)."""
-    rho, v, x = ds["rho"].values, ds["v"].values, ds["x"].values
-    rho0, c0 = float(ds.attrs["rho0"]), float(ds.attrs["c0"])
-    m = rho[0] * float(ds.attrs["dx"]) ** int(ds.attrs["dim"])
+def _energies(snaps, attrs: dict, beta: float | None):
+    """(E_k, E, E_e) per snapshot: E = E_k + E_e (+ E_g)."""
+    rho, v, x = snaps["rho"].values, snaps["v"].values, snaps["x"].values
+    rho0, c0 = float(attrs["rho0"]), float(attrs["c0"])
+    m = rho[0] * float(attrs["dx"]) ** int(attrs["dim"])
     ek = 0.5 * np.sum(m[None, :, None] * v * v, axis=(1, 2))
     ee = c0**2 * np.sum(m[None, :] * (np.log(rho / rho0) + rho0 / rho - 1.0), axis=1)
     e = ek + ee
@@ -186,14 +188,15 @@ def summarise(path: Path, beta: float | None = None) -> dict:
         finite = all(bool(np.isfinite(ds[name].values).all()) for name in ds.data_vars)
         out = {"status": ds.attrs["status"], "message": ds.attrs["message"], "frames": int(ds.sizes["time"]),
                "t_reached": float(ds.attrs["t_reached"]), "steps": int(ds.attrs["steps"]), "finite": finite}
-        if out["steps"] and "v" in ds:
+        snaps = snapshots(ds)
+        if out["steps"] and snaps is not None:
             dt, h = out["t_reached"] / out["steps"], float(ds.attrs["h"])
-            vmax = float(np.sqrt((ds["v"].values[0] ** 2).sum(axis=-1)).max())
+            vmax = float(np.sqrt((snaps["v"].values[0] ** 2).sum(axis=-1)).max())
             out.update(courant=dt * (case["fluid"]["c0"] + vmax) / h, viscous_number=dt * case["fluid"]["nu"] / h**2)
-        if finite and out["frames"] >= 2 and "rho" in ds:
+        if finite and snaps is not None and snaps.sizes["snapshot_time"] >= 2:
             forces = case["physics"].get("forces") or []
             beta = next((f.get("beta") for f in forces if isinstance(f, dict) and f.get("name") == "radial"), None)
-            ek, e, ee = _energies(ds, beta)
+            ek, e, ee = _energies(snaps, ds.attrs, beta)
             out.update(ek_ratio=float(ek[-1] / ek[0]), e_ratio=float(e[-1] / e[0]),
                        worst_rise=float(max(np.max(np.diff(e)), 0.0) / e[0]),
                        ek_rise=float(max(np.max(np.diff(ek)), 0.0) / ek[0]), ee_max=float(np.max(ee) / ek[0]))

@@ -26,6 +26,7 @@ from scipy.spatial import cKDTree
 
 from sphflow.model.compose import compose
 from sphflow.case.load import load_case
+from sphflow.io.output import snapshots
 from sphflow.loop.shifting import FREE_SURFACE_SUM
 from sphflow.run.simulation import Simulation
 
@@ -76,16 +77,16 @@ def check(path: str) -> None:
         P, model = sim.particles, sim.model
         kernel = model.kernel.plugin
         dw = kernel.dw
-        frames = np.flatnonzero(np.isfinite(ds["x"].values[:, 0, 0]))
-        depth = initial_depth(case.scene.name, ds["x"].values[frames[0], : P.n_fluid], case.scene.opts, model.dx)
+        snaps = snapshots(ds)
+        depth = initial_depth(case.scene.name, snaps["x"].values[0, : P.n_fluid], case.scene.opts, model.dx)
         outer = depth == 0
-        for k in (frames[0], frames[-1]):
-            P.x[:], P.v[:], P.rho[:] = (ds[name].values[k] for name in ("x", "v", "rho"))  # creation order, fluid first
+        for k in (0, snaps.sizes["snapshot_time"] - 1):
+            P.x[:], P.v[:], P.rho[:] = (snaps[name].values[k] for name in ("x", "v", "rho"))  # creation order, fluid first
             sim.rhs_fn.neighbours.invalidate()
             found = {f"kernel sum < {FREE_SURFACE_SUM}": sim.shifter.surface_zone(P.x, P.v, P.rho, P.m) == 2,
                      "Marrone lambda + scan": marrone(P.x, P.m / P.rho, P.n_fluid, model.h, dw, kernel.support)}
             for name, hit in found.items():
-                print(f"{Path(path).name} t = {float(ds['time'].values[k]):5.2f}  {name:22s} outer row {outer.sum():4d}: "
+                print(f"{Path(path).name} t = {float(snaps['snapshot_time'].values[k]):5.2f}  {name:22s} outer row {outer.sum():4d}: "
                       f"found {np.sum(hit & outer):4d} missed {np.sum(outer & ~hit):4d} | found at depth 1: "
                       f"{np.sum(hit & (depth == 1)):4d}, at depth >= 2: {np.sum(hit & (depth >= 2)):4d}")
 

@@ -19,6 +19,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
+from sphflow.io.output import snapshots
 from sphflow_std.scenes.standing_wave import SCENE
 
 
@@ -33,20 +34,19 @@ def main():
         dx, rows = opts.wavelength / res, round(opts.depth * res / opts.wavelength)
         mass = None
         print(f"\n{path}: t | B [mm/s] | KE of v - B s [mJ/m] | min p [Pa] | row sliding [mm/s]")
-        for i in range(ds.sizes["time"]):
-            x = ds.x.values[i]
-            if not np.isfinite(x[0, 0]):
-                continue
+        snaps = snapshots(ds)
+        for i in range(snaps.sizes["snapshot_time"]):
+            x = snaps.x.values[i]
             fluid = x[:, 1] > -depth
-            x, v, p = x[fluid], ds.v.values[i][fluid], ds.p.values[i][fluid]
-            mass = ds.rho.values[i][fluid] * dx * dx if mass is None else mass  # masses of the start
+            x, v, p = x[fluid], snaps.v.values[i][fluid], snaps.p.values[i][fluid]
+            mass = snaps.rho.values[i][fluid] * dx * dx if mass is None else mass  # masses of the start
             s = SCENE.mode_shape(opts, None, x, 0.0)
             b = np.sum(mass[:, None] * v * s) / np.sum(mass[:, None] * s * s)
             rest = 0.5 * np.sum(mass[:, None] * (v - b * s) ** 2)
             row = np.clip(np.rint(-x[:, 1] / dx - 0.5).astype(int), 0, rows - 1)
             u1 = np.array([2 * np.mean(v[row == j, 0] * np.sin(k * x[row == j, 0])) for j in range(rows)])
             sliding = np.sqrt(np.mean((u1[1:-1] - 0.5 * (u1[:-2] + u1[2:])) ** 2))
-            print(f"{float(ds.time[i]):.1f} | {b * 1e3:+6.1f} | {rest * 1e3:6.3f} | {p.min():6.0f} | {sliding * 1e3:5.2f}")
+            print(f"{float(snaps.snapshot_time[i]):.1f} | {b * 1e3:+6.1f} | {rest * 1e3:6.3f} | {p.min():6.0f} | {sliding * 1e3:5.2f}")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ import yaml
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from sphflow.io.output import snapshots
+
 DOCS = Path(__file__).resolve().parents[1]
 
 
@@ -55,7 +57,7 @@ def outline_figure(run: Path, ref: xr.Dataset, out: Path) -> None:
     axes = fig.subplots(1, 2, sharey=True)
     with xr.open_dataset(run) as ds:
         for ax, t in zip(axes, (0.5, 1.0)):
-            x = ds.x.sel(time=t, method="nearest").values
+            x = snapshots(ds).x.sel(snapshot_time=t, method="nearest").values
             ax.plot(x[:, 0], x[:, 1], ".", ms=1.0, color="tab:blue", label="SPH particles, " + label(ds))
             ox, oy = ref.outline_x.sel(time=t).values, ref.outline_y.sel(time=t).values
             for sx, sy in ((1, 1), (-1, 1), (1, -1), (-1, -1)):

@@ -16,6 +16,8 @@ import xarray as xr
 import yaml
 from scipy.spatial import cKDTree
 
+from sphflow.io.output import snapshots
+
 E9 = math.exp(-9.0)
 SIGMA_2D = 1.0 / (math.pi * (1.0 - 10.0 * E9))  # renormalised Gaussian, support 3h (PHYSICS.md 3.1)
 
@@ -43,15 +45,18 @@ class Run:
         self.h, self.dx = float(self.ds.attrs["h"]), float(self.ds.attrs["dx"])
         self.eps = 0.01  # the MG default; the runs analysed here do not change it
         self.time = self.ds.time.values
-        self.mass = self.ds.rho.values[0] * self.dx**2  # the scene's m_i = rho_i(0) dx^2
+        self.snaps = snapshots(self.ds)  # indexed as the frames: a snapshot at every frame
+        if self.snaps is None or not np.array_equal(self.snaps.snapshot_time.values, self.time):
+            raise SystemExit(f"{path}: needs a snapshot at every frame (output.snapshots: true, no snapshot_every)")
+        self.mass = self.snaps.rho.values[0] * self.dx**2  # the scene's m_i = rho_i(0) dx^2
         self.E0 = float(self.ds.kinetic_energy[0])
 
     def frame(self, k: int):
-        return self.ds.x.values[k], self.ds.v.values[k], self.ds.rho.values[k]
+        return self.snaps.x.values[k], self.snaps.v.values[k], self.snaps.rho.values[k]
 
     def elastic_energy(self, k: int) -> float:
         """sum m e(rho), e = c0^2 (ln(rho/rho0) + rho0/rho - 1): the linear EOS's internal energy."""
-        rho = self.ds.rho.values[k]
+        rho = self.snaps.rho.values[k]
         return float(np.sum(self.mass * self.c0**2 * (np.log(rho / self.rho0) + self.rho0 / rho - 1.0)))
 
     def pairs(self, x):
@@ -112,7 +117,7 @@ class Run:
         return grad @ np.linalg.inv(moment)
 
     def volume(self, k: int) -> np.ndarray:
-        return self.mass / self.ds.rho.values[k]
+        return self.mass / self.snaps.rho.values[k]
 
     def strain_dissipation(self, k: int) -> np.ndarray:
         """Each particle's 2 mu D:D V_i on the run's own field (>= 0)."""
@@ -144,7 +149,7 @@ class Run:
     def centre_stretch(self, k: int, radius: float = 0.1) -> float:
         """The principal stretch s (singular values s, 1/s) of the least-squares deformation
         gradient of the particles that start within ``radius`` of the centre."""
-        x0, x = self.ds.x.values[0], self.ds.x.values[k]
+        x0, x = self.snaps.x.values[0], self.snaps.x.values[k]
         near = np.hypot(*x0.T) < radius
         F = np.linalg.lstsq(x0[near], x[near], rcond=None)[0].T
         sv = np.linalg.svd(F, compute_uv=False)

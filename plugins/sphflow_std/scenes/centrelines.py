@@ -10,6 +10,8 @@ weakly compressible steady state.
 import numpy as np
 from scipy.spatial import cKDTree
 
+from sphflow.io.output import snapshots
+
 from . import ghia
 
 
@@ -47,16 +49,17 @@ def ghia_deviation(ds, since):
     lid_driven_cavity output) at t >= since."""
     tables = ghia.load(round(float(ds.attrs["reference_reynolds"])))
     L, U, h = float(ds.attrs["reference_L"]), float(ds.attrs["reference_U"]), float(ds.attrs["h"])
-    fluid = ds.particle_set.values == ds.particle_set.attrs["flag_meanings"].split().index("fluid")
-    snapshots = [k for k in range(ds.sizes["time"]) if ds.time.values[k] >= since and np.isfinite(ds.x.values[k, 0, 0])]
-    if not snapshots:
+    snaps = snapshots(ds)
+    fluid = snaps.particle_set.values == snaps.particle_set.attrs["flag_meanings"].split().index("fluid")
+    since_then = np.flatnonzero(snaps.snapshot_time.values >= since)
+    if not len(since_then):
         raise ValueError(f"the run has no snapshot at t >= {since:g} s")
     mean = [0.0, 0.0]
-    for k in snapshots:
-        x, v, rho = ds.x.values[k][fluid], ds.v.values[k][fluid], ds.rho.values[k][fluid]
+    for k in since_then:
+        x, v, rho = snaps.x.values[k][fluid], snaps.v.values[k][fluid], snaps.rho.values[k][fluid]
         # the volumes m / rho up to the common factor m (the scene's masses are all rho0 dx^2)
         for i, sampled in enumerate(centreline_velocities(x, v, 1.0 / rho, h, L, U, tables)):
-            mean[i] = mean[i] + sampled / len(snapshots)
+            mean[i] = mean[i] + sampled / len(since_then)
     return deviation(tables, mean)
 
 
