@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from sphflow.io.output import snapshots
 from support import sphflow
 
 TANK = "cases/hydrostatic_tank.yaml"
@@ -53,9 +54,10 @@ TANK_BOUNDS = {20: {"speed": 0.0054, "pressure_below": 0.0056, "equilibrium_l2":
 
 def check_tank(ds, bounds):
     assert ds.attrs["status"] == "completed"
-    fluid = ds.particle_set.values == ds.particle_set.attrs["flag_meanings"].split().index("fluid")
+    snaps = snapshots(ds)
+    fluid = snaps.particle_set.values == snaps.particle_set.attrs["flag_meanings"].split().index("fluid")
     H, W, g, rho0, c0 = 1.0, 2.0, 9.81, 1000.0, 31.32091953
-    x, v, p = ds.x.values[:, fluid], ds.v.values[:, fluid], ds.p.values[:, fluid]
+    x, v, p = snaps.x.values[:, fluid], snaps.v.values[:, fluid], snaps.p.values[:, fluid]
     speed = np.sqrt((v**2).sum(-1)).max()
     assert speed < bounds["speed"] * np.sqrt(g * H)
     assert x[..., 1].min() > 0.0 and x[..., 0].min() > 0.0 and x[..., 0].max() < W  # nothing through a wall
