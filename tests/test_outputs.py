@@ -165,7 +165,7 @@ def test_snapshots_have_their_own_time_axis(tmp_path):
     case = load_case(ROOT / "cases" / "stretch.yaml", {
         "discretization.resolution": 6, "time.t_end": 0.02, "output.every": 0.01, "output.snapshots": True,
         "output.snapshot_every": 0.015})
-    with xr.open_dataset(run_case(case, tmp_path).path) as ds:
+    with xr.open_dataset(run_case(compose(case), tmp_path).path) as ds:
         assert ds.time.values.tolist() == [0.0, 0.01, 0.02]
         assert ds.snapshot_time.values.tolist() == [0.0, 0.015, 0.02]
         assert np.isfinite(ds.x.values).all() and np.isfinite(ds.p.values).all()
