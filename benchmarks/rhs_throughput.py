@@ -26,7 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "bench" / "reference_loop.py"
+# ../shared/bench beside the checkout, or beside the folder of worktrees that holds it
+REFERENCE = next((folder / "shared" / "bench" / "reference_loop.py" for folder in Path(__file__).resolve().parents[2:]
+                  if (folder / "shared" / "bench" / "reference_loop.py").exists()), Path("../shared/bench/reference_loop.py"))
 
 
 def jittered_lattice(n_target, seed=0):
