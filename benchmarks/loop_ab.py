@@ -21,7 +21,6 @@ import numpy as np
 from sphflow import codegen
 from sphflow.compose import compose
 from sphflow.config import load_case, parse_overrides
-from sphflow.rhs import loop_parameters
 from sphflow.simulation import Simulation
 
 
@@ -53,10 +52,11 @@ def main() -> None:
         old = codegen.load(r.scheme.loop_spec(P.dim))
     finally:
         codegen.files = real
-    nf = r.n_fluid
-    arguments = r.loop_arguments(P.x, P.v, P.rho, P.m)  # each loop takes the ones its signature names
-    old_args, new_args = ([arguments[name] for name in loop_parameters(loop)] for loop in (old, r.loop))
-    calls = {"old": lambda: old.rhs(*old_args), "new": lambda: r.loop.rhs(*new_args)}
+    nb, nf = r.neighbours, r.n_fluid
+    common = (P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion, r.grad, r.wprm, nf,
+              nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all, r.npairs)
+    split = () if r.split is None else (r.split.all,)
+    calls = {"old": lambda: old.rhs(*common), "new": lambda: r.loop.rhs(*common, *split)}
     acc = {}
     for name, call in calls.items():
         call()

@@ -13,7 +13,6 @@ import time
 
 from sphflow.compose import compose
 from sphflow.config import load_case
-from sphflow.rhs import loop_parameters
 from sphflow.simulation import Simulation
 
 
@@ -36,8 +35,9 @@ def main() -> None:
     P, sh, r = sim.particles, sim.shifter, sim.rhs_fn
     sim.rhs(0.0, P.x, P.v, P.rho)
     nb, loop = r.neighbours, r.loop
-    arguments = r.loop_arguments(P.x, P.v, P.rho, P.m)
-    rhs = fastest(lambda: loop.rhs(*(arguments[name] for name in loop_parameters(loop))), args.repeats)
+    rhs = fastest(lambda: loop.rhs(P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion,
+                                   r.grad, r.wprm, P.n_fluid, nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all,
+                                   r.npairs), args.repeats)
     passes = {}
     for correct in (True, False):
         passes[correct] = fastest(lambda: loop.shift_displacement(

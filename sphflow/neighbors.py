@@ -110,34 +110,8 @@ def _max_displacement2(x, x_ref, period):
     return worst
 
 
-@njit(parallel=True, cache=True)
-def _pair_partners(offsets, nbr, back):
-    """back[kk] = the entry of row j that holds i, for the entry kk of row i that holds j (-1 if
-    row j has none): the pair loop computes each pair's kernel factor once and writes both. The
-    search for the partner entry is written by the lower index of the pair only, so rows run in
-    parallel."""
-    n = offsets.shape[0] - 1
-    for i in prange(n):
-        for kk in range(offsets[i], offsets[i + 1]):
-            back[kk] = -1
-    for i in prange(n):
-        for kk in range(offsets[i], offsets[i + 1]):
-            j = nbr[kk]
-            if j < i:
-                continue
-            for pos in range(offsets[j], offsets[j + 1]):
-                if nbr[pos] == i:
-                    back[kk] = pos
-                    back[pos] = kk
-                    break
-
-
 class NeighbourList:
-    """Candidate neighbours within ``radius * (1 + SKIN)`` in compressed rows, rebuilt on demand.
-
-    Beside each row's entries: ``back``, the partner entry of each (the same pair in the other
-    particle's row; the search is symmetric, so there is one), and ``factor``, one float per
-    entry that the pair loop fills with the pair's kernel factor (computed once per pair)."""
+    """Candidate neighbours within ``radius * (1 + SKIN)`` in compressed rows, rebuilt on demand."""
 
     def __init__(self, n: int, dim: int, radius: float, loops, period=()):
         """``loops``: the generated module whose count/fill passes are specialised on dim and
@@ -148,8 +122,6 @@ class NeighbourList:
         self.cells = CellList(n, dim, radius + self.skin, period=period)
         self.offsets = np.zeros(n + 1, np.int64)
         self.nbr = np.zeros(0, np.int32)
-        self.back = np.zeros(0, np.int32)
-        self.factor = np.zeros(0)
         self.x_ref = np.zeros((n, dim))
         self.valid = False
         self.builds = 0
@@ -168,12 +140,8 @@ class NeighbourList:
         np.cumsum(self.offsets, out=self.offsets)
         total = int(self.offsets[-1])
         if self.nbr.shape[0] < total:
-            size = int(total * 1.2) + 16
-            self.nbr = np.zeros(size, np.int32)
-            self.back = np.zeros(size, np.int32 if size < 2**31 else np.int64)  # entry positions
-            self.factor = np.zeros(size)
+            self.nbr = np.zeros(int(total * 1.2) + 16, np.int32)
         self.loops.fill_neighbours(x, r2max, c.coord, c.shape, c.start, c.order, self.offsets, self.nbr)
-        _pair_partners(self.offsets, self.nbr, self.back)
         self.x_ref[:] = x
         self.valid = True
         self.builds += 1

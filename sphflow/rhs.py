@@ -7,7 +7,6 @@ authors checking an operator.
 """
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,11 +47,6 @@ class _Split:
                                                        "drho_diffusion")}
 
 
-def loop_parameters(loop) -> tuple[str, ...]:
-    """The parameter names of a generated loop module's ``rhs``, in order."""
-    return tuple(inspect.signature(loop.rhs.py_func).parameters)
-
-
 class RightHandSide:
     def __init__(self, n: int, phys: Physics, scheme: Scheme, n_fluid: int | None = None):
         """``n`` particles, the first ``n_fluid`` (all, if None) of them fluid, the rest walls."""
@@ -61,7 +55,6 @@ class RightHandSide:
         self.kernel = scheme.kernel.plugin
         spec = scheme.loop_spec(phys.dim)
         self.loop = codegen.load(spec)
-        self._rhs_parameters = loop_parameters(self.loop)
         ctx = OperatorContext(dim=phys.dim, h=phys.h, mu=phys.mu, rho0=phys.rho0, c0=phys.c0)
         op, dd, wall = scheme.viscous, scheme.diffusion, scheme.wall
         self.vprm = op.plugin.parameters(ctx, op.opts) if op else np.zeros(1)
@@ -88,29 +81,21 @@ class RightHandSide:
 
     def __call__(self, t: float, x, v, rho, m):
         """(dv/dt, drho/dt) of the fluid at a state of all particles; overwritten by the next call."""
-        nf = self.n_fluid
-        self.neighbours.update(x)
+        ph, nb, nf = self.phys, self.neighbours, self.n_fluid
+        nb.update(x)
         if self.forces:
             self.g[:] = 0.0
             for force, prm in self.forces:
                 force.add(x, t, prm, self.g)
             self.gmax = float(np.sqrt((self.g[:nf] ** 2).sum(axis=1).max())) if nf else 0.0
-        arguments = self.loop_arguments(x, v, rho, m)
-        self.loop.rhs(*(arguments[name] for name in self._rhs_parameters))
+        split = () if self.split is None else (self.split.all,)
+        self.loop.rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
+                      self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all, self.avisc_all,
+                      self.npairs, *split)
         if self.forces:
             self.acc += self.g[:nf]
         self.evaluations += 1
         return self.acc, self.drho
-
-    def loop_arguments(self, x, v, rho, m) -> dict:
-        """Every argument of the generated loop's ``rhs`` by its parameter name (a benchmark calls
-        another tree's loop with the names its signature lists); the list must be up to date."""
-        nb = self.neighbours
-        return {"x": x, "v": v, "vv": self.vv, "rho": rho, "m": m, "vol": self.vol, "p": self.p, "eprm": self.eprm,
-                "g": self.g, "h": self.phys.h, "vprm": self.vprm, "diffusion": self.diffusion, "grad": self.grad,
-                "wprm": self.wprm, "nf": self.n_fluid, "offsets": nb.offsets, "nbr": nb.nbr, "back": nb.back,
-                "factor": nb.factor, "drho": self.drho_all, "acc": self.acc_all, "avisc": self.avisc_all,
-                "npairs": self.npairs, "split": None if self.split is None else self.split.all}
 
     def velocity_gradient(self, x, v, rho, m) -> np.ndarray:
         """Renormalised SPH velocity gradient of the fluid (n_fluid, dim, dim), du_a/dx_b."""
