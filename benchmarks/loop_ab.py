@@ -8,10 +8,15 @@ hits both alike. Prints the minimum and median ms of one right-hand side of each
 the two must give the same acc (checked).
 
     python benchmarks/loop_ab.py --old /path/to/checkout cases/poiseuille.yaml --resolution 60
+
+``--reference`` adds ../shared/bench/reference_loop.py's ``rhs_list`` to the alternation, on its
+own jittered lattice of the same particle count with its list built once (so without the
+reference's list cost), and prints each loop's pairs per second over the reference's.
 """
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import statistics
 import time
 from pathlib import Path
@@ -40,6 +45,7 @@ def main() -> None:
     ap.add_argument("--old", type=Path, required=True, help="checkout whose template to compare with")
     ap.add_argument("--resolution", type=int, required=True)
     ap.add_argument("--calls", type=int, default=300, help="calls of each loop, alternating")
+    ap.add_argument("--reference", action="store_true", help="also the reference loop, pairs per second over its")
     args = ap.parse_args()
     case = load_case(args.case, parse_overrides([f"discretization.resolution={args.resolution}",
                                                  "output.diagnostics=[energy]"]))
@@ -62,6 +68,10 @@ def main() -> None:
         call()
         acc[name] = r.acc_all.copy()
     assert np.array_equal(acc["old"], acc["new"]), "the two loops give different accelerations"
+    pairs = {"old": int(r.npairs.sum()), "new": int(r.npairs.sum())}
+    if args.reference:
+        calls["reference"], pairs["reference"] = _reference_call(P.n)
+        calls["reference"]()  # compiled or loaded from its cache
     times = {name: [] for name in calls}
     for _ in range(args.calls):
         for name, call in calls.items():
@@ -73,6 +83,32 @@ def main() -> None:
     print(f"{args.case.stem}, resolution {args.resolution}: {nf} fluid, {P.n - nf} wall particles; "
           f"old {1e3 * lo['old']:.3f} / {1e3 * mid['old']:.3f} ms, new {1e3 * lo['new']:.3f} / {1e3 * mid['new']:.3f} ms "
           f"(min / median); new / old {lo['new'] / lo['old']:.3f} / {mid['new'] / mid['old']:.3f}")
+    if args.reference:
+        rate = {k: pairs[k] / lo[k] for k in calls}
+        print(f"reference rhs_list: {pairs['reference']} pairs, {1e3 * lo['reference']:.3f} / "
+              f"{1e3 * mid['reference']:.3f} ms; pairs per second (fastest call) over the reference's: "
+              f"old {rate['old'] / rate['reference']:.3f}, new {rate['new'] / rate['reference']:.3f}")
+
+
+def _reference_call(n: int):
+    """One call of the reference loop's rhs_list on its own sorted lattice of about n particles, and its pairs."""
+    from rhs_throughput import REFERENCE
+
+    spec = importlib.util.spec_from_file_location("reference_loop", REFERENCE)
+    ref = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ref)
+    x, y, dx = ref.lattice(n)
+    h = ref.H_OVER_DX * dx
+    cell = ref.SUPPORT * h
+    xmin, ymin = x.min() - 1e-12, y.min() - 1e-12
+    ncx, ncy = int((x.max() - xmin) / cell) + 1, int((y.max() - ymin) / cell) + 1
+    order, offsets, cid = ref.build_cells(x, y, cell, ncx, ncy, xmin, ymin)
+    xs, ys, cs = x[order], y[order], cid[order]
+    u, v = xs - 0.5, -(ys - 0.5)  # its velocity field, on the sorted particles
+    start, nbr = ref.build_list(xs, ys, h, cs, offsets, ncx, ncy)
+    rho, p, m = np.ones(x.size), np.zeros(x.size), np.full(x.size, dx * dx)
+    out = np.empty(x.size), np.empty(x.size), np.empty(x.size)
+    return (lambda: ref.rhs_list(xs, ys, u, v, rho, p, m, h, 1e-3, start, nbr, *out)), int(nbr.size)
 
 
 if __name__ == "__main__":
