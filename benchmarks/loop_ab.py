@@ -62,7 +62,7 @@ def main() -> None:
     common = (P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion, r.grad, r.wprm, nf,
               nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all, r.npairs)
     split = () if r.split is None else (r.split.all,)
-    calls = {"old": lambda: old.rhs(*common), "new": lambda: r.loop.rhs(*common, *split)}
+    calls = {"old": lambda: old.rhs(*common, *split), "new": lambda: r.loop.rhs(*common, *split)}
     acc = {}
     for name, call in calls.items():
         call()
