@@ -12,7 +12,7 @@ probe inside the fluid the kernel average of its neighbours' pressures. Frames h
 particles, so walls do not enter the sum (as they do not in the wall handler's). A probe with no
 fluid within 2h reads 0 (dry: the gauge pressure of the empty space above a free surface).
 In a scene with walls a point outside the box of its particles, or inside a wall, is refused
-before the run (``sphflow.checks.sampled_points_inside_the_domain``).
+before the run (``sphflow.model.checks.sampled_points_inside_the_domain``).
 """
 import numpy as np
 from pydantic import Field, field_validator

@@ -55,7 +55,7 @@ L/dx = 80 that gave E_k(1)/E_k0 0.141822 against RK4's 0.141817 (+5e-6; +6e-7 at
 4,802 right-hand sides against 6,101 (docs/numerics.md).
 
 Options: ``max_stages`` caps s; a case whose largest step needs more stages is refused (exit 2)
-by ``sphflow validate``/``run`` (sphflow.checks.super_stepping_reaches).
+by ``sphflow validate``/``run`` (sphflow.model.checks.super_stepping_reaches).
 """
 from __future__ import annotations
 
