@@ -115,16 +115,21 @@ def _run_status(target: Path) -> str:
     return describe(record, writer_alive(Path(record.get("dataset", path))))
 
 
-def report(sweep_dir: Path = typer.Argument(..., help="sweep folder")):
+def report(sweep_dir: Path = typer.Argument(..., help="sweep folder"),
+           accuracy: Optional[str] = typer.Option(
+               None, "--accuracy", help="a recorded error against an independent reference (e.g. surge_front_error) "
+                                        "as the accuracy measure: its largest |value| over time for the "
+                                        "time-to-accuracy front and a Pareto panel [default: kinetic_energy_error]")):
     """Error against the scene's reference beside cost, convergence orders and the Pareto plot.
 
     Writes DIR/report.md and DIR/pareto.png, and where the runs recorded a gap to the reference
-    DIR/time_to_accuracy.csv and .png (the cheapest run per formulation within 10/5/2/1%); prints the tables."""
+    (or the --accuracy error) DIR/time_to_accuracy.csv and .png (the cheapest run per formulation
+    within 10/5/2/1%); prints the tables."""
     from .report import make_report, report_tables
 
     with bad_input():
-        paths = make_report(sweep_dir)
-        for table in report_tables(sweep_dir):
+        paths = make_report(sweep_dir, accuracy)
+        for table in report_tables(sweep_dir, accuracy):
             out.print(table)
     for path in paths:
         print(path)

@@ -31,7 +31,11 @@ Where the runs recorded the gap to the scene's reference over time (``kinetic_en
 for each target of TARGETS and each formulation, the run of least particle right-hand-side
 evaluations (particles x right-hand sides: a cost no machine's load changes) whose largest |gap|
 over its recorded times is within the target, with its wall time; written to
-``time_to_accuracy.csv`` (FRONT_COLUMNS), a table and ``time_to_accuracy.png``.
+``time_to_accuracy.csv`` (FRONT_COLUMNS), a table and ``time_to_accuracy.png``. Another marked
+error can be the accuracy measure instead (``accuracy``, `sphflow report --accuracy NAME`): the
+front is then over its largest |value| over time, and the Pareto plot gains a panel of that
+largest |value| against wall time (a measure compared over part of the time only, NaN elsewhere,
+has no value at the end).
 """
 from __future__ import annotations
 
@@ -284,9 +288,10 @@ class FrontRow:
     resolution: float  # of the run, for the report's table
 
 
-def cheapest_within(f: Formulation, target: float) -> FrontRow:
-    """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| is at most ``target``."""
-    gaps = f.recorded[GAP].largest
+def cheapest_within(f: Formulation, target: float, accuracy: str = GAP) -> FrontRow:
+    """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| (of
+    the marked error ``accuracy``) is at most ``target``."""
+    gaps = f.recorded[accuracy].largest
     meets = np.flatnonzero((f.status == COMPLETED) & (gaps <= target) & np.isfinite(f.particle_rhs))
     if not len(meets):
         return FrontRow(target, f.label, "", math.nan, math.nan, math.nan, math.nan)
@@ -295,11 +300,21 @@ def cheapest_within(f: Formulation, target: float) -> FrontRow:
                     float(f.particle_rhs[i]), float(f.resolution[i]))
 
 
-def time_to_accuracy(formulations: list[Formulation], targets=TARGETS) -> list[FrontRow]:
-    """One row per target and formulation, by target; none where the runs recorded no gap."""
-    if GAP not in _marked(formulations):
+def time_to_accuracy(formulations: list[Formulation], targets=TARGETS, accuracy: str = GAP) -> list[FrontRow]:
+    """One row per target and formulation, by target; none where the runs recorded no ``accuracy``."""
+    if accuracy not in _marked(formulations):
         return []
-    return [cheapest_within(f, target) for target in targets for f in formulations]
+    return [cheapest_within(f, target, accuracy) for target in targets for f in formulations]
+
+
+def _accuracy_of(formulations: list[Formulation], accuracy: str | None) -> str:
+    """The marked error the front is over: ``accuracy`` when named (refused unless the runs
+    recorded it as a marked error), else the scene's gap."""
+    marked = _marked(formulations)
+    if accuracy is not None and accuracy not in marked:
+        raise CaseError(f"--accuracy {accuracy}: the runs recorded no error of that name against an independent "
+                        f"reference; they recorded: {', '.join(marked) or 'none'}")
+    return accuracy or GAP
 
 
 def front_csv(rows: list[FrontRow]) -> str:
@@ -351,10 +366,10 @@ def _load(out: Path) -> tuple[list[Formulation], str]:
     return summarise(ds), ds.attrs.get("sweep", str(out))
 
 
-def report_tables(out_dir: str | Path) -> list[Table]:
+def report_tables(out_dir: str | Path, accuracy: str | None = None) -> list[Table]:
     """The report's run table and convergence table, for a terminal."""
     formulations, sweep = _load(Path(out_dir))
-    front = time_to_accuracy(formulations)
+    front = time_to_accuracy(formulations, accuracy=_accuracy_of(formulations, accuracy))
     tables = [(f"{sweep}: error against the reference beside cost", RUN_COLUMNS, _run_rows(formulations)),
               ("observed convergence order: minus the log-log slope of |error| vs resolution", ORDER_COLUMNS,
                _order_rows(formulations)), *_marked_tables(formulations),
@@ -390,13 +405,14 @@ def _marked_markdown(formulations: list[Formulation]) -> list[str]:
     ]
 
 
-def _front_markdown(front: list[FrontRow]) -> list[str]:
+def _front_markdown(front: list[FrontRow], formulations: list[Formulation], accuracy: str = GAP) -> list[str]:
     if not front:
         return []
+    gap = ("gap = (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1 (the runs' `kinetic_energy_error`)" if accuracy == GAP
+           else f"gap = `{accuracy}`: {_marked(formulations)[accuracy].long_name}")
     return ["## Time to accuracy",
             "For each target and formulation, the cheapest completed run whose largest |gap| over its recorded "
-            "times is within the target, gap = (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1 (the runs' "
-            "`kinetic_energy_error`). Cheapest by particle right-hand sides (particles x right-hand-side "
+            f"times is within the target, {gap}. Cheapest by particle right-hand sides (particles x right-hand-side "
             "evaluations: the same on any machine); its wall time beside it. `time_to_accuracy.csv` holds the same "
             "rows to every digit.",
             _markdown_table(FRONT_TABLE, _front_rows(front)),
@@ -430,7 +446,7 @@ def _budget_markdown(found: list[tuple[str, energy.Budget]]) -> list[str]:
 
 
 def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str, energy.Budget]] = (),
-              front: list[FrontRow] = ()) -> str:
+              front: list[FrontRow] = (), accuracy: str = GAP) -> str:
     return "\n\n".join([
         f"# Speed and accuracy of `{sweep}`",
         "Errors are relative. dEk/dt(0): P_V(0) / reference_dEk_dt_0 - 1 (P_V the viscous power) and "
@@ -443,7 +459,7 @@ def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str
         _markdown_table(ORDER_COLUMNS, _order_rows(formulations)),
         *_marked_markdown(formulations),
         "## Error against wall time", "![error against wall time, with the Pareto front](pareto.png)",
-        *_front_markdown(list(front)),
+        *_front_markdown(list(front), formulations, accuracy),
         *_budget_markdown(list(found)),
     ]) + "\n"
 
@@ -458,15 +474,17 @@ def pareto_front(cost: np.ndarray, error: np.ndarray) -> np.ndarray:
     return np.array(front, dtype=int)
 
 
-def _panels(formulations: list[Formulation]) -> list[tuple[str, str, list[np.ndarray]]]:
+def _panels(formulations: list[Formulation], accuracy: str | None = None) -> list[tuple[str, str, list[np.ndarray]]]:
     """(title, y label, error per formulation) of each Pareto panel: the report's own errors,
-    then the marked ones at the end. A panel without a finite error is left out (when none has
-    one, the report's own stay, empty)."""
+    then the marked ones at the end, then the named ``accuracy``'s largest |value| over time. A
+    panel without a finite error is left out (when none has one, the report's own stay, empty)."""
     own = [(title, f"|relative error of {title}|", [getattr(f, attr) for f in formulations])
            for attr, title in PLOTTED.items()]
     marked = [(f"{name} (end)", f"|{name}| at the end", [f.recorded[name].end for f in formulations])
               for name in _marked(formulations)]
-    panels = [panel for panel in own + marked if any(np.isfinite(error).any() for error in panel[2])]
+    largest = [(f"{accuracy} (max over t)", f"largest |{accuracy}| over time",
+                [f.recorded[accuracy].largest for f in formulations])] if accuracy else []
+    panels = [panel for panel in own + marked + largest if any(np.isfinite(error).any() for error in panel[2])]
     return panels or own
 
 
@@ -486,8 +504,8 @@ def _save(fig, path: Path) -> None:
     write_atomic(path, png.getvalue())
 
 
-def _plot(formulations: list[Formulation], path: Path) -> None:
-    panels = _panels(formulations)
+def _plot(formulations: list[Formulation], path: Path, accuracy: str | None = None) -> None:
+    panels = _panels(formulations, accuracy)
     columns = len(panels) if len(panels) <= 3 else math.ceil(len(panels) / 2)
     fig, axes = _figure(columns, math.ceil(len(panels) / columns))
     for ax in axes[len(panels):]:
@@ -514,13 +532,13 @@ def _annotate_resolutions(ax, x, y, resolution) -> None:
         ax.annotate(_fmt(r, "g"), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize="x-small")
 
 
-def _plot_front(formulations: list[Formulation], path: Path) -> None:
+def _plot_front(formulations: list[Formulation], path: Path, accuracy: str = GAP) -> None:
     """Particle right-hand sides against the largest |gap|, log-log: each formulation's completed
     runs (labelled by resolution) and its front, the least cost that reaches a given gap, as a
     step line; the targets as dotted lines."""
     fig, (ax,) = _figure(size=(7.0, 5.0 + 0.3 * len(formulations)))
     for f in formulations:
-        gap, cost = f.recorded[GAP].largest, f.particle_rhs
+        gap, cost = f.recorded[accuracy].largest, f.particle_rhs
         ok = (f.status == COMPLETED) & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
         (points,) = ax.loglog(gap[ok], cost[ok], "o", label=textwrap.fill(f.label, 100))
         _annotate_resolutions(ax, gap[ok], cost[ok], f.resolution[ok])
@@ -531,23 +549,26 @@ def _plot_front(formulations: list[Formulation], path: Path) -> None:
         ax.axvline(target, color="0.6", ls=":", lw=1)
         ax.annotate(f"{target:.0%}", (target, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                     textcoords="offset points", fontsize="x-small", color="0.4")
-    ax.set(xlabel="largest |gap| over time, gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1",
+    gap = "gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1" if accuracy == GAP else f"gap = {accuracy}"
+    ax.set(xlabel=f"largest |gap| over time, {gap}",
            ylabel="particle right-hand sides", title="time to accuracy: each run's cost, each formulation's front")
     fig.legend(loc="outside lower center", fontsize="x-small")  # below the axes: labels are long
     _save(fig, path)
 
 
-def make_report(out_dir: str | Path) -> list[Path]:
+def make_report(out_dir: str | Path, accuracy: str | None = None) -> list[Path]:
     """Write DIR/report.md and DIR/pareto.png for a finished sweep, and, where the runs recorded
-    the gap to the scene's reference, DIR/time_to_accuracy.csv and .png; returns their paths."""
+    the gap to the scene's reference (or the marked error named ``accuracy``),
+    DIR/time_to_accuracy.csv and .png; returns their paths."""
     out = Path(out_dir)
     formulations, sweep = _load(out)
-    front = time_to_accuracy(formulations)
+    measure = _accuracy_of(formulations, accuracy)
+    front = time_to_accuracy(formulations, accuracy=measure)
     paths = [out / "report.md", out / "pareto.png"]
-    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out), front))
-    _plot(formulations, paths[1])
+    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out), front, measure))
+    _plot(formulations, paths[1], accuracy)
     if front:
         paths += [out / "time_to_accuracy.csv", out / "time_to_accuracy.png"]
         write_atomic(paths[2], front_csv(front))
-        _plot_front(formulations, paths[3])
+        _plot_front(formulations, paths[3], measure)
     return paths

@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphflow.report import FRONT_COLUMNS, GAP, TARGETS, front_csv, make_report, summarise, time_to_accuracy
+from sphflow.errors import CaseError
+from sphflow.report import (FRONT_COLUMNS, GAP, TARGETS, _accuracy_of, _panels, front_csv, make_report, summarise,
+                            time_to_accuracy)
 from support import small_sweep
 
 RESOLUTIONS = [10, 20, 40]
@@ -143,3 +145,42 @@ def test_formulation_labels_read_plugin_choices_and_floats_plainly():
                                                          {"sweep_key": "discretization.h_over_dx"}))
     labels = [f.label for f in summarise(ds)]
     assert labels == ["viscous=antuono(delta=0.1), h_over_dx=1.33333", "viscous=null, h_over_dx=2"]
+
+
+def _with_front_error(ds: xr.Dataset, errors: list[list[float]]) -> xr.Dataset:
+    """ds with a second marked error, front_error (one formulation), compared over part of the
+    time only: NaN at the first and last times, as surge_front_error is before T = 1 and once
+    the experiments' front passes the far wall."""
+    values = np.array([errors], dtype=float)
+    return ds.assign(front_error=(("viscous", "resolution", "time"), values,
+                                  {"error_of": "the measured fronts", "long_name": "front error"}))
+
+
+def test_a_named_accuracy_measure_chooses_the_runs_by_its_largest_value_over_time():
+    """--accuracy front_error: the front is over front_error's largest |value| (the kinetic-energy
+    gap would choose other runs), although it has no value at the end."""
+    ds = _with_front_error(_sweep({"mg": [[0.0, 0.001, 0.001]] * 3}),
+                           [[np.nan, -0.12, np.nan], [np.nan, 0.04, np.nan], [np.nan, 0.008, np.nan]])
+    formulations = summarise(ds)
+    label = "viscous=mg, kernel=gaussian"
+    by_gap = {row.target: row.run for row in time_to_accuracy(formulations)}
+    by_front = {row.target: row.run for row in time_to_accuracy(formulations, accuracy="front_error")}
+    assert by_gap == dict.fromkeys(TARGETS, "mg10")
+    assert by_front == {0.10: "mg20", 0.05: "mg20", 0.02: "mg40", 0.01: "mg40"}
+    assert formulations[0].label == label
+    assert not np.isfinite(formulations[0].recorded["front_error"].end).any()
+
+
+def test_the_named_accuracy_gets_a_pareto_panel_of_its_largest_value_and_an_unknown_one_is_refused():
+    ds = _with_front_error(_sweep({"mg": [[0.0, 0.001, 0.001]] * 3}),
+                           [[np.nan, -0.12, np.nan], [np.nan, 0.04, np.nan], [np.nan, 0.008, np.nan]])
+    formulations = summarise(ds)
+    titles = [title for title, _, _ in _panels(formulations, "front_error")]
+    assert "front_error (max over t)" in titles and "front_error (end)" not in titles  # no value at the end
+    largest = dict((title, errors) for title, _, errors in _panels(formulations, "front_error"))
+    assert list(largest["front_error (max over t)"][0]) == [0.12, 0.04, 0.008]
+    assert "front_error (max over t)" not in [title for title, _, _ in _panels(formulations)]
+    with pytest.raises(CaseError, match="--accuracy surge_front_error: the runs recorded no error of that name.*"
+                                        "kinetic_energy_error, front_error"):
+        _accuracy_of(formulations, "surge_front_error")
+    assert _accuracy_of(formulations, None) == GAP
