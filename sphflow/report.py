@@ -458,7 +458,8 @@ def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str
         "## Observed convergence order", "Minus the least-squares slope of log |error| against log resolution.",
         _markdown_table(ORDER_COLUMNS, _order_rows(formulations)),
         *_marked_markdown(formulations),
-        "## Error against wall time", "![error against wall time, with the Pareto front](pareto.png)",
+        "## Error against wall time", "Completed runs only (a run that stopped early has the wall time of part of it).",
+        "![error against wall time, with the Pareto front](pareto.png)",
         *_front_markdown(list(front), formulations, accuracy),
         *_budget_markdown(list(found)),
     ]) + "\n"
@@ -488,6 +489,14 @@ def _panels(formulations: list[Formulation], accuracy: str | None = None) -> lis
     return panels or own
 
 
+def plotted(f: Formulation, error: np.ndarray) -> np.ndarray:
+    """Which runs of ``f`` a Pareto panel shows: the completed ones with a finite, non-zero error
+    and wall time. A run that diverged or failed stopped early: its wall time is that of part
+    of the run and its error over part of the time, so it would sit on the front unearned."""
+    error = np.abs(error)
+    return (f.status == COMPLETED) & np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
+
+
 def _figure(columns: int = 1, rows: int = 1, size=(5.5, 4.5)):
     """A matplotlib Figure on the Agg canvas (no pyplot state) and its axes, flat."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -513,8 +522,7 @@ def _plot(formulations: list[Formulation], path: Path, accuracy: str | None = No
     for ax, (title, ylabel, errors_of) in zip(axes, panels):
         costs, errors = [], []
         for f, error in zip(formulations, errors_of):
-            error = np.abs(error)
-            ok = np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
+            error, ok = np.abs(error), plotted(f, error)
             ax.loglog(f.wall_time_s[ok], error[ok], "o", label=f.label)
             _annotate_resolutions(ax, f.wall_time_s[ok], error[ok], f.resolution[ok])
             costs.extend(f.wall_time_s[ok])

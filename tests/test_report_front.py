@@ -12,8 +12,8 @@ import pytest
 import xarray as xr
 
 from sphflow.errors import CaseError
-from sphflow.report import (FRONT_COLUMNS, GAP, TARGETS, _accuracy_of, _panels, front_csv, make_report, summarise,
-                            time_to_accuracy)
+from sphflow.report import (FRONT_COLUMNS, GAP, TARGETS, _accuracy_of, _panels, front_csv, make_report, plotted,
+                            summarise, time_to_accuracy)
 from support import small_sweep
 
 RESOLUTIONS = [10, 20, 40]
@@ -184,3 +184,13 @@ def test_the_named_accuracy_gets_a_pareto_panel_of_its_largest_value_and_an_unkn
                                         "kinetic_energy_error, front_error"):
         _accuracy_of(formulations, "surge_front_error")
     assert _accuracy_of(formulations, None) == GAP
+
+
+def test_a_run_that_stopped_early_is_not_on_the_pareto_plot():
+    """A diverged run's short wall time and its error over part of the time put it on the front
+    (the dam break's knobs sweep: delta-SPH off with MG, diverged at T = 3.06 in 4 s, largest
+    error 94%, drew the front's first step)."""
+    ds = _sweep({"mg": [[0.0, 0.2, 0.2], [0.0, 0.03, 0.03], [0.0, 0.005, 0.005]]},
+                {"mg": ["diverged", "completed", "failed"]})
+    (f,) = summarise(ds)
+    assert list(plotted(f, f.recorded[GAP].largest)) == [False, True, False]
