@@ -39,6 +39,11 @@ def worst_against(ds, name):
     return float(errors[np.argmax(np.abs(errors))])
 
 
+def per_particle_step(ds) -> float:
+    """The run's own wall time (no start-up) per particle (walls included) and step, in microseconds."""
+    return 1e6 * float(ds.attrs["wall_time_s"]) / (int(ds.attrs["steps"]) * int(ds.attrs["n_particles"]))
+
+
 def main(paths):
     names = sorted(front_reference())
     print("| run | T | Z sphflow | " + " | ".join(f"Z {n}" for n in names) + " | error vs mean |")
@@ -58,6 +63,7 @@ def main(paths):
         print(f"| L/dx {resolution} | max over T >= 1, each | | "
               + " | ".join(f"{worst_against(ds, n):+.4f}" for n in names) + " | |")
         print(f"<!-- {path}: wall {float(ds.attrs['wall_time_s']):.0f} s, {ds.attrs['n_particles']} particles, "
+              f"{ds.attrs['steps']} steps, {per_particle_step(ds):.3g} us of wall time a particle-step, "
               f"particles_outside max {int(ds.particles_outside.max())}, wall_penetration max "
               f"{float(ds.wall_penetration.max()):.3f} dx -->")
     print()
