@@ -115,7 +115,7 @@ def test_every_case_file_has_a_measured_line_and_a_command(case):
 
 
 def test_every_shipped_case_is_read():
-    assert len(CASES) == 15, [c.name for c in CASES]
+    assert len(CASES) == 16, [c.name for c in CASES]
 
 
 def test_the_parser_reads_the_printed_precision():

@@ -19,6 +19,7 @@ from test_registry import distribution, on_path  # noqa: F401 (on_path: a fixtur
 ROOT = Path(__file__).resolve().parents[1]
 STRETCH, CUBE, TG, CAVITY = "cases/stretch.yaml", "cases/stretch_cube.yaml", "cases/taylor_green.yaml", "cases/cavity.yaml"
 TANK, POISEUILLE, WAVE = "cases/hydrostatic_tank.yaml", "cases/poiseuille.yaml", "cases/standing_wave.yaml"
+DAM3D = "cases/dam_break_3d.yaml"
 SMALL = ("discretization.resolution=20",)
 GRAVITY_X = "physics.forces=[{name: gravity, g: [1.0, 0.0]}]"
 PROBE = "output.diagnostics=[{{name: pressure_probe, points: {}}}]"
@@ -74,6 +75,14 @@ REFUSALS = [
      "of columns 2L high (n^2 = 2)"),
     ("surge front on a scene without a floor", STRETCH, ("output.diagnostics=[surge_front]",) + SMALL,
      "'surge_front' needs the scene's dam_geometry"),
+    # the 3D slab at L/dx 20: dx = 7.3 mm, 4 wall layers; side walls need 8 spacings between them
+    ("side walls nearer than two kernel supports", DAM3D, ("scene.depth=0.0511", "scene.spanwise=walls",
+     "physics.boundaries=[{name: dummy_wall, nonnegative_pressure: true}]"), "at least two kernel supports deep"),
+    ("periodic slab thinner than the neighbour search", DAM3D, ("scene.depth=0.0511",
+     "physics.boundaries.1.period=[0.0, 0.0, 0.0511]"), "three kernel supports"),
+    ("a 3D dam break without its depth", DAM3D, ("scene.depth=null",), "needs the slab's spanwise depth"),
+    ("a spanwise depth on the plane dam break", "cases/dam_break.yaml", ("scene.depth=0.1022",),
+     "scene.depth is the 3D slab's"),
 ]
 
 

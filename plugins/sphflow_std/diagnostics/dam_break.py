@@ -92,9 +92,10 @@ class ColumnHeight:
 
 
 class ParticlesOutside:
-    """Fluid particles past a wall surface (x = 0, x = tank_length, y = 0) or out over an end
-    wall, and how deep the deepest is past its wall surface, in dx: the first wall layer's
-    centres lie 0.5 dx behind the surface, so a depth of 0.5 means a particle got among them."""
+    """Fluid particles past a wall surface (x = 0, x = tank_length, y = 0, and in a 3D slab
+    between side walls z = 0 and z = depth) or out over an end wall, and how deep the deepest is
+    past its wall surface, in dx: the first wall layer's centres lie 0.5 dx behind the surface,
+    so a depth of 0.5 means a particle got among them."""
 
     name = "particles_outside"
     options = Options
@@ -107,7 +108,10 @@ class ParticlesOutside:
     def compute(self, frame, opts):
         geo = frame.scene_data["dam_geometry"]
         x, y = frame.x[:, 0], frame.x[:, 1]
-        past = np.column_stack([-x, x - geo["tank_length"], -y])  # > 0: beyond that surface
+        faces = [-x, x - geo["tank_length"], -y]
+        if geo.get("side_walls_depth") is not None:
+            faces += [-frame.x[:, 2], frame.x[:, 2] - geo["side_walls_depth"]]
+        past = np.column_stack(faces)  # > 0: beyond that surface
         return {"particles_outside": int(np.count_nonzero(past.max(axis=1) > 0.0)),
                 "wall_penetration": float(max(past.max(), 0.0) / geo["dx"])}
 

@@ -22,6 +22,7 @@ and Colagrossi & Landrini (2003), whose measured wall pressure ``impact_referenc
 import csv
 from functools import lru_cache
 from importlib import resources
+from typing import Literal
 
 import numpy as np
 from pydantic import Field
@@ -42,6 +43,11 @@ class DamBreakOptions(Options):
     tank_height: float | None = Field(None, gt=0, description="height of the end walls [m]; default twice the column")
     g: float = Field(9.81, gt=0, description="gravity [m s-2], along -y")
     wall_layers: int | None = Field(None, ge=1, description="wall particle layers; default: as many as the kernel needs")
+    dim: Literal[2, 3] = Field(2, description="2: the plane column; 3: a slab of it, ``depth`` deep along z")
+    depth: float | None = Field(None, gt=0, description="3D only: the slab's spanwise depth W along z [m]")
+    spanwise: Literal["periodic", "walls"] | None = Field(
+        None, description="3D only: the slab periodic along z (the plane flow computed in 3D), or between "
+                                "side walls at z = 0 and z = depth (the experiment's tank); default periodic")
 
 
 def _sizes(opts):
@@ -75,18 +81,33 @@ def impact_reference(name: str = IMPACT_DATA) -> tuple[np.ndarray, np.ndarray]:
     return tuple(np.array(col) for col in zip(*rows))
 
 
+def _span(opts) -> tuple[float, str] | None:
+    """(depth W, "periodic" | "walls") of a 3D slab; None for the plane column. Refuses the
+    spanwise options on a 2D case and a 3D one without its depth."""
+    if opts.dim == 2:
+        given = [key for key in ("depth", "spanwise") if getattr(opts, key) is not None]
+        if given:
+            raise ValueError(f"scene.{given[0]} is the 3D slab's; give scene.dim: 3 with it, or leave it out")
+        return None
+    if opts.depth is None:
+        raise ValueError("a 3D dam break (dim: 3) needs the slab's spanwise depth, scene.depth [m]")
+    return opts.depth, opts.spanwise or "periodic"
+
+
 class DamBreak:
     name = "dam_break"
     options = DamBreakOptions
 
     def dim(self, opts):
-        return 2
+        return 2 if _span(opts) is None else 3
 
     def spacing(self, opts, resolution):
         """resolution = particles across the column's width L."""
         L, height, length, top = _sizes(opts)
         dx = L / resolution
-        for size, what in ((height, "the column height"), (length, "the tank length"), (top, "the tank height")):
+        span = _span(opts)
+        sizes = ((height, "the column height"), (length, "the tank length"), (top, "the tank height"))
+        for size, what in sizes + (((span[0], "the spanwise depth"),) if span else ()):
             whole(size, dx, what)
         if length < L or top < height:
             raise ValueError(f"the tank ({length:g} m by {top:g} m) must hold the column ({L:g} m by {height:g} m)")
@@ -94,14 +115,38 @@ class DamBreak:
 
     def extent(self, opts):
         L, height, length, top = _sizes(opts)
-        return (length, top)
+        span = _span(opts)
+        return (length, top) + ((span[0],) if span else ())
+
+    def period(self, opts):
+        """Periodic along z for a periodic slab; no periodic axis otherwise."""
+        span = _span(opts)
+        if span is None:
+            return (0.0, 0.0)
+        return (0.0, 0.0, span[0] if span[1] == "periodic" else 0.0)
+
+    def _walled_sides(self, opts) -> tuple[str, ...]:
+        span = _span(opts)
+        return ("left", "right", "bottom") + (("front", "back") if span and span[1] == "walls" else ())
 
     def n_particles(self, opts, resolution, wall_layers):
+        """The column's lattice plus the walls: the box of the walls' outer faces less the tank
+        inside them, in lattice cells. Refuses side walls closer than two kernel supports
+        (2 wall_layers spacings): no fluid particle's support would then be free of them, a
+        sheet between two walls rather than the experiment's tank."""
         L, height, length, top = _sizes(opts)
         dx = self.spacing(opts, resolution)
-        nx, ny, nl, nt = resolution, round(height / dx), round(length / dx), round(top / dx)
         layers = opts.wall_layers or wall_layers
-        return nx * ny + (nl + 2 * layers) * layers + 2 * layers * nt
+        span = _span(opts)
+        inner = [round(length / dx), round(top / dx)] + ([round(span[0] / dx)] if span else [])
+        if span and span[1] == "walls" and inner[2] < 2 * layers:
+            raise ValueError(f"side walls {inner[2]} spacings apart (depth {span[0]:g} m): the slab must be at least two "
+                             f"kernel supports deep ({2 * layers} spacings, {2 * layers * dx:g} m) between side walls")
+        sides = self._walled_sides(opts)
+        outer = [n + layers * sum(s in sides for s in pair) for n, pair in
+                 zip(inner, (("left", "right"), ("bottom", "top"), ("front", "back")))]
+        fluid = resolution * round(height / dx) * (inner[2] if span else 1)
+        return fluid + int(np.prod(outer)) - int(np.prod(inner))
 
     def wall_sets(self, opts):
         return ("wall",)
@@ -110,26 +155,34 @@ class DamBreak:
         return opts.wall_layers
 
     def required_forces(self, opts):
-        return {"gravity": {"g": [0.0, -opts.g]}}
+        return {"gravity": {"g": [0.0, -opts.g] + [0.0] * (self.dim(opts) - 2)}}
 
     def build(self, opts, ctx):
         L, height, length, top = _sizes(opts)
         dx = self.spacing(opts, ctx.resolution)
-        x = block((0.0, 0.0), (ctx.resolution, round(height / dx)), dx)
+        span = _span(opts)
+        depth = (span[0],) if span else ()
+        cells = (ctx.resolution, round(height / dx)) + tuple(round(d / dx) for d in depth)
+        x = block((0.0,) * len(cells), cells, dx)
         rho = ctx.rho0 + ctx.rho0 * opts.g * (height - x[:, 1]) / ctx.c0**2
         layers = opts.wall_layers or ctx.wall_layers
-        wx, normal = walls_around((0.0, 0.0), (length, top), dx, layers, ("left", "right", "bottom"))
-        depth = np.where(wx[:, 0] < L, np.maximum(height - wx[:, 1], 0.0), 0.0)
-        wall_rho = ctx.rho0 + ctx.rho0 * opts.g * depth / ctx.c0**2  # volumes dx^2 at the hydrostatic start
-        wall = SetState("wall", wx, np.zeros_like(wx), wall_rho, wall_rho * dx**2, normal=normal)
-        return InitialState(x=x, v=np.zeros_like(x), rho=rho, m=rho * dx * dx, dx=dx, walls={"wall": wall})
+        wx, normal = walls_around((0.0,) * len(cells), (length, top) + depth, dx, layers, self._walled_sides(opts))
+        below = np.where(wx[:, 0] < L, np.maximum(height - wx[:, 1], 0.0), 0.0)
+        wall_rho = ctx.rho0 + ctx.rho0 * opts.g * below / ctx.c0**2  # volumes dx^dim at the hydrostatic start
+        m = rho
+        for _ in cells:
+            m = m * dx  # rho dx^dim, multiplied in this order as the plane case always was
+        wall = SetState("wall", wx, np.zeros_like(wx), wall_rho, wall_rho * dx ** len(cells), normal=normal)
+        return InitialState(x=x, v=np.zeros_like(x), rho=rho, m=m, dx=dx, walls={"wall": wall})
 
     def dam_geometry(self, opts, ctx):
         """What the dam-break diagnostics measure in: L, g, dx and the tank's inner faces (the
         wall surfaces x = 0, x = tank_length, y = 0; the end walls reach tank_height)."""
         L, height, length, top = _sizes(opts)
+        span = _span(opts)
         return {"L": L, "g": opts.g, "dx": self.spacing(opts, ctx.resolution), "column_height": height,
-                "tank_length": length, "tank_height": top}
+                "tank_length": length, "tank_height": top,
+                "side_walls_depth": span[0] if span and span[1] == "walls" else None}
 
     def front_reference(self, opts, ctx):
         """The experiments' fronts, measured on columns twice as high as wide (n^2 = 2) only."""

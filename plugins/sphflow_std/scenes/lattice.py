@@ -20,25 +20,32 @@ def whole(length, dx, what):
     return n
 
 
-def walls_around(fluid_lo, fluid_hi, dx, layers, sides, top=None):
-    """Wall particles in ``layers`` rows outside the faces of a box, corners included.
+SIDES = {"left": (0, 0), "right": (0, 1), "bottom": (1, 0), "top": (1, 1), "front": (2, 0), "back": (2, 1)}
 
-    ``sides`` names the walled faces among "left", "right", "bottom", "top" (2D); ``top`` is how
-    high side walls reach (default: the box top). Returns (x, normal): normals are unit vectors
-    of the nearest face, pointing into the fluid (a corner particle gets their normalised sum).
+
+def walls_around(fluid_lo, fluid_hi, dx, layers, sides, top=None):
+    """Wall particles in ``layers`` rows outside the faces of a box (2D or 3D), corners included.
+
+    ``sides`` names the walled faces among "left", "right" (x), "bottom", "top" (y), "front",
+    "back" (z, in 3D); ``top`` is how high side walls reach (default: the box top). An axis with
+    no walled face (a periodic one) keeps the box's extent. Returns (x, normal): normals are unit
+    vectors of the nearest face, pointing into the fluid (a corner particle gets their normalised sum).
     """
     lo, hi = np.array(fluid_lo, float), np.array(fluid_hi, float)
     reach_hi = hi.copy()
     if top is not None:
         reach_hi[1] = top
-    ext_lo = lo - layers * dx * np.array(["left" in sides, "bottom" in sides])
-    ext_hi = reach_hi + layers * dx * np.array(["right" in sides, "top" in sides])
-    counts = [round((ext_hi[k] - ext_lo[k]) / dx) for k in range(2)]
+    walled = np.zeros((lo.size, 2), bool)
+    for side in sides:
+        walled[SIDES[side]] = True
+    ext_lo = lo - layers * dx * walled[:, 0]
+    ext_hi = reach_hi + layers * dx * walled[:, 1]
+    counts = [round((ext_hi[k] - ext_lo[k]) / dx) for k in range(lo.size)]
     x = block(ext_lo, counts, dx)
     inside = np.all((x > lo) & (x < reach_hi), axis=1)
     x = x[~inside]
     normal = np.zeros_like(x)
-    normal[:, 0] += (x[:, 0] < lo[0]) * 1.0 - (x[:, 0] > hi[0]) * 1.0
-    normal[:, 1] += (x[:, 1] < lo[1]) * 1.0 - (x[:, 1] > reach_hi[1]) * 1.0
+    for k in range(lo.size):
+        normal[:, k] += (x[:, k] < lo[k]) * 1.0 - (x[:, k] > reach_hi[k]) * 1.0
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     return x, normal
