@@ -1,7 +1,7 @@
 """The 3D dam break against the experiments and against its own plane computation, at a reduced
 size: cases/dam_break_3d.yaml (a slab periodic along z) at L/dx = 10 (the case ships 20), 14
 spacings deep (the thinnest period the neighbour search takes), to T = 1.2, and the plane case
-at the same L/dx and tank; about 40 s of CPU on one core together.
+at the same L/dx and tank; 20-35 s of CPU on one core together (42 s wall at load 5).
 
 A slab periodic along z holds a plane flow: the same column in every spanwise cell, nothing to
 drive a spanwise motion. So the 3D path (walls in 3D, the periodic seam along z, the 3D kernel,
