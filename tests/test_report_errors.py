@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from sphflow.sweep.report import _markdown, make_report
-from sphflow.sweep.figures import _panels
+from sphflow.sweep.figures import panels
 from sphflow.sweep.summary import summarise
 from sphflow.sweep.combine import combine
 from support import small_sweep
@@ -61,7 +61,7 @@ def test_the_report_shows_the_l2_error_each_run_recorded_at_its_last_time_and_it
         (formulation,) = summarise(ds.load())
     np.testing.assert_array_equal(formulation.recorded["velocity_error_l2"].end, [last[15], last[20]])
     assert formulation.order(formulation.recorded["velocity_error_l2"].end) == pytest.approx(expected_order, rel=1e-12)
-    assert "velocity_error_l2 (end)" in [title for title, _, _ in _panels([formulation])]
+    assert "velocity_error_l2 (end)" in [title for title, _, _ in panels([formulation])]
 
 
 def test_a_variable_without_the_mark_is_not_reported(sweep):

@@ -13,21 +13,23 @@ import numpy as np
 
 from ..errors import COMPLETED
 from ..io.atomic import write_atomic
-from .summary import GAP, TARGETS, Formulation, fmt, marked_errors, pareto_front
+from .summary import GAP, TARGETS, Formulation, fmt, marked_errors, pareto_front, plotted
 
 PLOTTED = {"error_viscous_power_0": "dEk/dt(0) from P_V", "error_kinetic_energy_end": "Ek(end)"}
 
 
-def _panels(formulations: list[Formulation]) -> list[tuple[str, str, list[np.ndarray]]]:
+def panels(formulations: list[Formulation], accuracy: str | None = None) -> list[tuple[str, str, list[np.ndarray]]]:
     """(title, y label, error per formulation) of each Pareto panel: the report's own errors,
-    then the marked ones at the end. A panel without a finite error is left out (when none has
-    one, the report's own stay, empty)."""
+    then the marked ones at the end, then the named ``accuracy``'s largest |value| over time. A
+    panel without a finite error is left out (when none has one, the report's own stay, empty)."""
     own = [(title, f"|relative error of {title}|", [getattr(f, attr) for f in formulations])
            for attr, title in PLOTTED.items()]
     marked = [(f"{name} (end)", f"|{name}| at the end", [f.recorded[name].end for f in formulations])
               for name in marked_errors(formulations)]
-    panels = [panel for panel in own + marked if any(np.isfinite(error).any() for error in panel[2])]
-    return panels or own
+    largest = [(f"{accuracy} (max over t)", f"largest |{accuracy}| over time",
+                [f.recorded[accuracy].largest for f in formulations])] if accuracy else []
+    shown = [panel for panel in own + marked + largest if any(np.isfinite(error).any() for error in panel[2])]
+    return shown or own
 
 
 def _figure(columns: int = 1, rows: int = 1, size=(5.5, 4.5)):
@@ -46,17 +48,16 @@ def _save(fig, path: Path) -> None:
     write_atomic(path, png.getvalue())
 
 
-def plot_pareto(formulations: list[Formulation], path: Path) -> None:
-    panels = _panels(formulations)
-    columns = len(panels) if len(panels) <= 3 else math.ceil(len(panels) / 2)
-    fig, axes = _figure(columns, math.ceil(len(panels) / columns))
-    for ax in axes[len(panels):]:
+def plot_pareto(formulations: list[Formulation], path: Path, accuracy: str | None = None) -> None:
+    shown = panels(formulations, accuracy)
+    columns = len(shown) if len(shown) <= 3 else math.ceil(len(shown) / 2)
+    fig, axes = _figure(columns, math.ceil(len(shown) / columns))
+    for ax in axes[len(shown):]:
         fig.delaxes(ax)
-    for ax, (title, ylabel, errors_of) in zip(axes, panels):
+    for ax, (title, ylabel, errors_of) in zip(axes, shown):
         costs, errors = [], []
         for f, error in zip(formulations, errors_of):
-            error = np.abs(error)
-            ok = np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
+            error, ok = np.abs(error), plotted(f, error)
             ax.loglog(f.wall_time_s[ok], error[ok], "o", label=f.label)
             _annotate_resolutions(ax, f.wall_time_s[ok], error[ok], f.resolution[ok])
             costs.extend(f.wall_time_s[ok])
@@ -74,13 +75,13 @@ def _annotate_resolutions(ax, x, y, resolution) -> None:
         ax.annotate(fmt(r, "g"), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize="x-small")
 
 
-def plot_front(formulations: list[Formulation], path: Path) -> None:
+def plot_front(formulations: list[Formulation], path: Path, accuracy: str = GAP) -> None:
     """Particle right-hand sides against the largest |gap|, log-log: each formulation's completed
     runs (labelled by resolution) and its front, the least cost that reaches a given gap, as a
     step line; the targets as dotted lines."""
     fig, (ax,) = _figure(size=(7.0, 5.0 + 0.3 * len(formulations)))
     for f in formulations:
-        gap, cost = f.recorded[GAP].largest, f.particle_rhs
+        gap, cost = f.recorded[accuracy].largest, f.particle_rhs
         ok = (f.status == COMPLETED) & np.isfinite(gap) & (gap > 0) & np.isfinite(cost)
         (points,) = ax.loglog(gap[ok], cost[ok], "o", label=textwrap.fill(f.label, 100))
         _annotate_resolutions(ax, gap[ok], cost[ok], f.resolution[ok])
@@ -91,7 +92,8 @@ def plot_front(formulations: list[Formulation], path: Path) -> None:
         ax.axvline(target, color="0.6", ls=":", lw=1)
         ax.annotate(f"{target:.0%}", (target, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10),
                     textcoords="offset points", fontsize="x-small", color="0.4")
-    ax.set(xlabel="largest |gap| over time, gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1",
+    gap = "gap = (E_k/E_k0)_SPH / (E_k/E_k0)_reference - 1" if accuracy == GAP else f"gap = {accuracy}"
+    ax.set(xlabel=f"largest |gap| over time, {gap}",
            ylabel="particle right-hand sides", title="time to accuracy: each run's cost, each formulation's front")
     fig.legend(loc="outside lower center", fontsize="x-small")  # below the axes: labels are long
     _save(fig, path)

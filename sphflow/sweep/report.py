@@ -33,7 +33,11 @@ Where the runs recorded the gap to the scene's reference over time (``kinetic_en
 for each target of TARGETS and each formulation, the run of least particle right-hand-side
 evaluations (particles x right-hand sides: a cost no machine's load changes) whose largest |gap|
 over its recorded times is within the target, with its wall time; written to
-``time_to_accuracy.csv`` (FRONT_COLUMNS), a table and ``time_to_accuracy.png``.
+``time_to_accuracy.csv`` (FRONT_COLUMNS), a table and ``time_to_accuracy.png``. Another marked
+error can be the accuracy measure instead (``accuracy``, `sphflow report --accuracy NAME`): the
+front is then over its largest |value| over time, and the Pareto plot gains a panel of that
+largest |value| against wall time (a measure compared over part of the time only, NaN elsewhere,
+has no value at the end). Runs that stopped early (diverged, failed) are left off the plots.
 """
 from __future__ import annotations
 
@@ -52,7 +56,7 @@ from ..io.atomic import write_atomic
 from .combine import combine
 from .figures import plot_front, plot_pareto
 from .manifest import Manifest
-from .summary import GAP, Formulation, FrontRow, fmt, marked_errors, summarise, time_to_accuracy
+from .summary import GAP, Formulation, FrontRow, accuracy_of, fmt, marked_errors, summarise, time_to_accuracy
 
 RUN_COLUMNS = ("formulation", "resolution", "status", "dEk/dt(0) error, P_V", "dEk/dt(0) error, sum m u.a",
                "Ek(end) error", "Ek(end) reference", "wall (s)", "rhs evaluations", "particles")
@@ -144,10 +148,10 @@ def _load(out: Path) -> tuple[list[Formulation], str]:
     return summarise(ds), ds.attrs.get("sweep", str(out))
 
 
-def report_tables(out_dir: str | Path) -> list[Table]:
+def report_tables(out_dir: str | Path, accuracy: str | None = None) -> list[Table]:
     """The report's run table and convergence table, for a terminal."""
     formulations, sweep = _load(Path(out_dir))
-    front = time_to_accuracy(formulations)
+    front = time_to_accuracy(formulations, accuracy=accuracy_of(formulations, accuracy))
     tables = [(f"{sweep}: error against the reference beside cost", RUN_COLUMNS, _run_rows(formulations)),
               ("observed convergence order: minus the log-log slope of |error| vs resolution", ORDER_COLUMNS,
                _order_rows(formulations)), *_marked_tables(formulations),
@@ -183,13 +187,14 @@ def _marked_markdown(formulations: list[Formulation]) -> list[str]:
     ]
 
 
-def _front_markdown(front: list[FrontRow]) -> list[str]:
+def _front_markdown(front: list[FrontRow], formulations: list[Formulation], accuracy: str = GAP) -> list[str]:
     if not front:
         return []
+    gap = ("gap = (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1 (the runs' `kinetic_energy_error`)" if accuracy == GAP
+           else f"gap = `{accuracy}`: {marked_errors(formulations)[accuracy].long_name}")
     return ["## Time to accuracy",
             "For each target and formulation, the cheapest completed run whose largest |gap| over its recorded "
-            "times is within the target, gap = (E_k/E_k(0))_SPH / (E_k/E_k(0))_reference - 1 (the runs' "
-            "`kinetic_energy_error`). Cheapest by particle right-hand sides (particles x right-hand-side "
+            f"times is within the target, {gap}. Cheapest by particle right-hand sides (particles x right-hand-side "
             "evaluations: the same on any machine); its wall time beside it. `time_to_accuracy.csv` holds the same "
             "rows to every digit.",
             _markdown_table(FRONT_TABLE, _front_rows(front)),
@@ -223,7 +228,7 @@ def _budget_markdown(found: list[tuple[str, energy.Budget]]) -> list[str]:
 
 
 def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str, energy.Budget]] = (),
-              front: list[FrontRow] = ()) -> str:
+              front: list[FrontRow] = (), accuracy: str = GAP) -> str:
     return "\n\n".join([
         f"# Speed and accuracy of `{sweep}`",
         "Errors are relative. dEk/dt(0): P_V(0) / reference_dEk_dt_0 - 1 (P_V the viscous power) and "
@@ -235,23 +240,26 @@ def _markdown(formulations: list[Formulation], sweep: str, found: list[tuple[str
         "## Observed convergence order", "Minus the least-squares slope of log |error| against log resolution.",
         _markdown_table(ORDER_COLUMNS, _order_rows(formulations)),
         *_marked_markdown(formulations),
-        "## Error against wall time", "![error against wall time, with the Pareto front](pareto.png)",
-        *_front_markdown(list(front)),
+        "## Error against wall time", "Completed runs only (a run that stopped early has the wall time of part of it).",
+        "![error against wall time, with the Pareto front](pareto.png)",
+        *_front_markdown(list(front), formulations, accuracy),
         *_budget_markdown(list(found)),
     ]) + "\n"
 
 
-def make_report(out_dir: str | Path) -> list[Path]:
+def make_report(out_dir: str | Path, accuracy: str | None = None) -> list[Path]:
     """Write DIR/report.md and DIR/pareto.png for a finished sweep, and, where the runs recorded
-    the gap to the scene's reference, DIR/time_to_accuracy.csv and .png; returns their paths."""
+    the gap to the scene's reference (or the marked error named ``accuracy``),
+    DIR/time_to_accuracy.csv and .png; returns their paths."""
     out = Path(out_dir)
     formulations, sweep = _load(out)
-    front = time_to_accuracy(formulations)
+    measure = accuracy_of(formulations, accuracy)
+    front = time_to_accuracy(formulations, accuracy=measure)
     paths = [out / "report.md", out / "pareto.png"]
-    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out), front))
-    plot_pareto(formulations, paths[1])
+    write_atomic(paths[0], _markdown(formulations, sweep, budgets(out), front, measure))
+    plot_pareto(formulations, paths[1], accuracy)
     if front:
         paths += [out / "time_to_accuracy.csv", out / "time_to_accuracy.png"]
         write_atomic(paths[2], front_csv(front))
-        plot_front(formulations, paths[3])
+        plot_front(formulations, paths[3], measure)
     return paths

@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
-from ..errors import COMPLETED
+from ..errors import COMPLETED, CaseError
 
 RESOLUTION_KEY = "discretization.resolution"
 ASSUMED_ORDER = 2.0  # Richardson order when the three finest runs give none
@@ -207,9 +207,10 @@ class FrontRow:
     resolution: float  # of the run, for the report's table
 
 
-def cheapest_within(f: Formulation, target: float) -> FrontRow:
-    """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| is at most ``target``."""
-    gaps = f.recorded[GAP].largest
+def cheapest_within(f: Formulation, target: float, accuracy: str = GAP) -> FrontRow:
+    """The completed run of ``f`` of least particle_rhs (then least gap) whose largest |gap| (of
+    the marked error ``accuracy``) is at most ``target``."""
+    gaps = f.recorded[accuracy].largest
     meets = np.flatnonzero((f.status == COMPLETED) & (gaps <= target) & np.isfinite(f.particle_rhs))
     if not len(meets):
         return FrontRow(target, f.label, "", math.nan, math.nan, math.nan, math.nan)
@@ -218,11 +219,29 @@ def cheapest_within(f: Formulation, target: float) -> FrontRow:
                     float(f.particle_rhs[i]), float(f.resolution[i]))
 
 
-def time_to_accuracy(formulations: list[Formulation], targets=TARGETS) -> list[FrontRow]:
-    """One row per target and formulation, by target; none where the runs recorded no gap."""
-    if GAP not in marked_errors(formulations):
+def time_to_accuracy(formulations: list[Formulation], targets=TARGETS, accuracy: str = GAP) -> list[FrontRow]:
+    """One row per target and formulation, by target; none where the runs recorded no ``accuracy``."""
+    if accuracy not in marked_errors(formulations):
         return []
-    return [cheapest_within(f, target) for target in targets for f in formulations]
+    return [cheapest_within(f, target, accuracy) for target in targets for f in formulations]
+
+
+def accuracy_of(formulations: list[Formulation], accuracy: str | None) -> str:
+    """The marked error the front is over: ``accuracy`` when named (refused unless the runs
+    recorded it as a marked error), else the scene's gap."""
+    marked = marked_errors(formulations)
+    if accuracy is not None and accuracy not in marked:
+        raise CaseError(f"--accuracy {accuracy}: the runs recorded no error of that name against an independent "
+                        f"reference; they recorded: {', '.join(marked) or 'none'}")
+    return accuracy or GAP
+
+
+def plotted(f: Formulation, error: np.ndarray) -> np.ndarray:
+    """Which runs of ``f`` a Pareto panel shows: the completed ones with a finite, non-zero error
+    and wall time. A run that diverged or failed stopped early: its wall time is that of part
+    of the run and its error over part of the time, so it would sit on the front unearned."""
+    error = np.abs(error)
+    return (f.status == COMPLETED) & np.isfinite(error) & (error > 0) & np.isfinite(f.wall_time_s)
 
 
 def pareto_front(cost: np.ndarray, error: np.ndarray) -> np.ndarray:
