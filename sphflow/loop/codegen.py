@@ -14,7 +14,7 @@ repeated for each dimension with ``@k`` replaced by 0..dim-1 (``#@each_but_last`
 ``(e_0 + e_1 + ...)`` and ``@any(e)`` becomes ``(e_0 or e_1 ...)``. The loop then keeps its vectors in scalar locals, as hand-written code.
 
 Each term of the scheme is a plugin imported by its entry-point target, the functions of each
-named by the term table (``sphflow.terms``: kernel, viscous operator, equation of state, pressure
+named by the term table (``sphflow.model.terms``: kernel, viscous operator, equation of state, pressure
 gradient, continuity, density diffusion, shifting law, wall handler); a term the case does not
 name is dropped from the source (``#@if``), so the loop holds exactly the physics of the case.
 """
@@ -44,7 +44,7 @@ class LoopSpec:
 
     dim: int
     support: float
-    targets: tuple[tuple[str, str], ...]  # (scheme slot, target) of every term the loop imports (sphflow.terms)
+    targets: tuple[tuple[str, str], ...]  # (scheme slot, target) of every term the loop imports (sphflow.model.terms)
     uses_d2w: bool = False
     diffusion_gradient: bool = False  # the diffusion term needs the renormalised density gradient
     no_slip: bool = False  # fluid-wall pairs carry the viscous force (wall velocity extrapolated)

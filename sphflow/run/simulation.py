@@ -73,7 +73,7 @@ class _StepAbandoned(Exception):
 class Simulation:
     def __init__(self, model: Model, should_stop: Callable[[], bool] = lambda: False):
         """``should_stop`` is polled between the set-up stages (each may take long for a big
-        case): a stop request there raises :class:`sphflow.stopping.Interrupted`."""
+        case): a stop request there raises :class:`sphflow.run.stopping.Interrupted`."""
         self.model = model
         case = model.case
         stop_if_asked(should_stop, "before building the particles")

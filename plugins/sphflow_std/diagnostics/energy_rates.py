@@ -11,7 +11,7 @@ the wall's own velocity: a sliding lid works through it) and their viscous power
 ``rate_identity_residual`` is sum m u.a + sum m (p / rho^2) drho less these terms: round-off,
 a check of the identity at every frame. For a potential phi(x) the body power is -dE_pot/dt.
 Each term's ``<name>_integral`` is its integral from t = 0 over the steps (``step_integrals``:
-every right-hand side is sampled, sphflow/rate_integrals.py); ``sphflow budget RUN.nc`` closes
+every right-hand side is sampled, sphflow/energy/rate_integrals.py); ``sphflow budget RUN.nc`` closes
 the run with them. Particle shifting changes the state between steps: ``shifting_work_integral``
 and ``shifting_potential_integral`` sum what the shifts changed of E_k + E_el and of E_pot from
 t = 0 (0 for a run without shifting).
