@@ -119,27 +119,42 @@ def test_run_ids_are_the_resolved_case(tmp_path):
 
 
 def test_manifest_and_status_table_record_each_outcome(tmp_path):
-    """c0 = 0.5 with cfl = 2 diverges in its first step; t_end = 1e4 (the patch free to spread)
-    runs into the timeout."""
-    path = sweep_file(tmp_path, "set: {discretization.resolution: 6}\nzip:\n"
-                                "  - fluid.c0: [10.0, 0.5, 10.0]\n    time.cfl: [0.5, 2.0, 0.5]\n"
-                                "    time.t_end: [0.02, 0.02, 10000.0]\n    output.every: [0.01, 0.01, 100.0]\n"
-                                "    health.max_extent_growth: [20.0, 20.0, 1.0e9]\n")
+    """c0 = 0.5 with cfl = 2 diverges in its first step. No timeout: a timeout here would make
+    the completed run's status depend on how fast the machine starts it (the next test times a
+    run out that cannot finish)."""
+    path = sweep_file(tmp_path, "set: {discretization.resolution: 6, time.t_end: 0.02, output.every: 0.01, "
+                                "health.max_extent_growth: 20.0}\nzip:\n"
+                                "  - fluid.c0: [10.0, 0.5]\n    time.cfl: [0.5, 2.0]\n")
     out = tmp_path / "out"
-    manifest = run_sweep(load_sweep(path), out, workers=2, timeout=10)
-    found = {(r.values["fluid.c0"], r.values["time.t_end"]): r for r in Manifest.load(out).runs.values()}
-    assert found[10.0, 0.02].status == "completed"
-    assert found[0.5, 0.02].status == "diverged" and "density" in found[0.5, 0.02].message
-    assert found[10.0, 10000.0].status == "failed" and "timed out" in found[10.0, 10000.0].message
-    assert [r.status for r in manifest.runs.values()] == ["completed", "diverged", "failed"]
+    manifest = run_sweep(load_sweep(path), out, workers=2)
+    found = {r.values["fluid.c0"]: r for r in Manifest.load(out).runs.values()}
+    assert found[10.0].status == "completed"
+    assert found[0.5].status == "diverged" and "density" in found[0.5].message
+    assert [r.status for r in manifest.runs.values()] == ["completed", "diverged"]
     console = Console(file=io.StringIO(), width=300)
     console.print(status_table(out))
     table = console.file.getvalue()
-    for word in ("3 runs: 1 completed, 1 failed, 1 diverged", "density band", "timed out", "logs/"):
+    for word in ("2 runs: 1 completed, 1 diverged", "density band", "logs/"):
         assert word in table, table
     with xr.open_dataset(out / "sweep.nc") as ds:
-        assert list(ds.status.values) == ["completed", "diverged", "failed"]
-        assert list(ds.cfl.values) == [0.5, 2.0, 0.5] and ds.c0.dims == ("c0",)
+        assert list(ds.status.values) == ["completed", "diverged"]
+        assert list(ds.cfl.values) == [0.5, 2.0] and ds.c0.dims == ("c0",)
+
+
+def test_a_run_over_the_timeout_is_stopped_and_recorded_failed(tmp_path):
+    """t_end = 1e4 s (the patch free to spread) is hours of steps: it cannot end within the
+    timeout however fast or slow the machine is, so it always runs into it."""
+    path = sweep_file(tmp_path, "set: {discretization.resolution: 6, time.t_end: 10000.0, output.every: 100.0, "
+                                "health.max_extent_growth: 1.0e9}\ngrid:\n  fluid.c0: [10.0]\n")
+    out = tmp_path / "out"
+    run_sweep(load_sweep(path), out, workers=1, timeout=5)
+    (record,) = Manifest.load(out).runs.values()
+    assert record.status == "failed" and "timed out" in record.message
+    console = Console(file=io.StringIO(), width=300)
+    console.print(status_table(out))
+    table = console.file.getvalue()
+    for word in ("1 runs: 1 failed", "timed out"):
+        assert word in table, table
 
 
 def test_richardson_and_pareto_front():
