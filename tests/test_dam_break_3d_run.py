@@ -22,6 +22,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from sphflow.io.output import snapshots
+
 from support import run_dataset
 from test_dam_break_run import experiments_spread
 
@@ -78,7 +80,7 @@ def test_the_slab_stays_a_plane_flow(slab):
     the flow's largest speed (measured: 3.4e-15 of max |u| = 1.41 m/s at T = 1.2; the bound is
     about 4500 double-precision epsilons, room for the round-off to grow, none for a spanwise force).
     The round-off does grow once the surge hits the far wall: 1.2e-4 at T = 3.3 at L/dx 20."""
-    v = slab.v.isel(time=-1).values
+    v = snapshots(slab).v.isel(snapshot_time=-1).values
     speed = np.abs(v[:, :2]).max()
     assert speed > 1.0  # the column has collapsed into a surge
     assert np.abs(v[:, 2]).max() <= SPANWISE * speed, np.abs(v[:, 2]).max() / speed
