@@ -21,6 +21,7 @@ import os
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -111,8 +112,12 @@ def bare_steps(n_target, threads, steps=20):
 def reference(n, threads, repeats):
     if not REFERENCE.exists():
         return None
+    # a numba cache of its own: the shared folder's may be stale (written elsewhere) and read-only
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(Path(tempfile.gettempdir()) / "sphflow_reference_loop_cache")}
     out = subprocess.run([sys.executable, str(REFERENCE), "--n", str(n), "--threads", str(threads),
-                          "--repeats", str(repeats), "--json"], capture_output=True, text=True, check=True)
+                          "--repeats", str(repeats), "--json"], capture_output=True, text=True, env=env)
+    if out.returncode != 0:
+        sys.exit(f"the reference loop failed:\n{out.stderr[-2000:]}")
     return json.loads(out.stdout)
 
 

@@ -15,6 +15,10 @@ tree), so a redesign is measured against the old code on the same machine in the
     python benchmarks/run_throughput.py                                # this tree, L/dx = 40 and 80
     python benchmarks/run_throughput.py --tree /path/to/old/checkout   # this tree against that one
     python benchmarks/run_throughput.py --resolution 316 --t-end 0.02 --every 0.01 --reference
+    python benchmarks/run_throughput.py --variant discretization.pair_evaluation=symmetric   # an option against the default
+
+``--set KEY=VALUE`` changes every run's case (a YAML value, as ``sphflow run --set``); ``--variant
+KEY=VALUE`` adds this tree with that change as one more row, alternated with the others.
 
 ``--reference`` also times ../shared/bench/reference_loop.py at the same N and thread count
 (through benchmarks/rhs_throughput.py) and gives the run's pairs per second over the
@@ -30,6 +34,8 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -92,10 +98,19 @@ def interpreter(tree: Path) -> tuple[str, dict]:
     return sys.executable, env
 
 
-def measure(tree: Path, resolution: int, t_end: float, every: float, threads: int) -> dict:
-    """One timed run of ``tree``'s stretching square (the case file as that tree ships it)."""
+def measure(tree: Path, resolution: int, t_end: float, every: float, threads: int, changes: dict) -> dict:
+    """One timed run of ``tree``'s stretching square (the case file as that tree ships it, with ``changes``)."""
     return measure_case(tree, tree / "cases" / "stretch.yaml",
-                        {"discretization.resolution": resolution, "time.t_end": t_end, "output.every": every}, threads)
+                        {**changes, "discretization.resolution": resolution, "time.t_end": t_end, "output.every": every},
+                        threads)
+
+
+def _assignment(text: str) -> tuple[str, object]:
+    """KEY=VALUE with VALUE read as YAML, as ``sphflow run --set`` reads it."""
+    key, sep, value = text.partition("=")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"{text!r} is not KEY=VALUE")
+    return key, yaml.safe_load(value)
 
 
 def measure_case(tree: Path, case_file: Path, overrides: dict, threads: int) -> dict:
@@ -124,8 +139,15 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1, help="NUMBA_NUM_THREADS of the runs")
     ap.add_argument("--reference", action="store_true", help="also the ratio to ../shared/bench/reference_loop.py")
     ap.add_argument("--repeats", type=int, default=3, help="alternating repetitions; the median is shown")
+    ap.add_argument("--set", type=_assignment, action="append", default=[], metavar="KEY=VALUE",
+                    help="a case change for every run (repeatable)")
+    ap.add_argument("--variant", type=_assignment, action="append", default=[], metavar="KEY=VALUE",
+                    help="this tree with that case change, as one more row (repeatable)")
     args = ap.parse_args()
-    trees = [ROOT, *[t.resolve() for t in args.tree]]
+    common = dict(args.set)
+    # (label, tree, changes): this tree as it is, the other trees, then this tree's variants
+    rows = [(str(ROOT), ROOT, common), *[(str(t.resolve()), t.resolve(), common) for t in args.tree],
+            *[(f"{ROOT} with {key}={value}", ROOT, {**common, key: value}) for key, value in args.variant]]
 
     print(f"stretching square to t A0 = {args.t_end}, a frame every {args.every}, {args.threads} thread(s), "
           f"median of {args.repeats}\n")
@@ -133,20 +155,22 @@ def main() -> None:
           "ratio to the first tree | ratio to the reference loop |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for resolution in args.resolution:
-        samples: dict[Path, list[dict]] = {tree: [] for tree in trees}
+        samples: list[list[dict]] = [[] for _ in rows]
+        ref_pairs_per_s = None
         for _ in range(args.repeats):
-            for tree in trees:  # alternating, so a busy minute hits every tree alike
-                samples[tree].append(measure(tree, resolution, args.t_end, args.every, args.threads))
-        ref_pairs_per_s = _reference_pairs_per_s(samples[ROOT][0]["n"], args.threads) if args.reference else None
+            for runs, (_, tree, changes) in zip(samples, rows):  # alternating: a busy minute hits every row alike
+                runs.append(measure(tree, resolution, args.t_end, args.every, args.threads, changes))
+                if args.reference and ref_pairs_per_s is None:  # as soon as N is known: a failure loses no run
+                    ref_pairs_per_s = _reference_pairs_per_s(runs[0]["n"], args.threads)
         first = None
-        for tree, runs in samples.items():
+        for runs, (label, _, _) in zip(samples, rows):
             r = runs[0]
             wall = statistics.median(s["wall"] for s in runs)
             rate = r["n"] * r["steps"] / wall
             first = first or rate
             per_build = f"{r['rhs'] / r['builds']:.1f}" if r["builds"] else "n/a"
             to_ref = f"{r['pairs'] * r['rhs'] / wall / ref_pairs_per_s:.2f}" if ref_pairs_per_s else ""
-            print(f"| {r['source']} | {resolution} | {r['n']} | {r['steps']} | {r['rhs']} | "
+            print(f"| {label} | {resolution} | {r['n']} | {r['steps']} | {r['rhs']} | "
                   f"{wall:.2f} | {rate:.3g} | {per_build} | {rate / first:.2f} | {to_ref} |")
 
 
