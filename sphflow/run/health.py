@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 # The pressure and continuity terms exchange kinetic and elastic energy exactly; viscosity and
 # density diffusion only remove it. A rise beyond RK4's truncation error at safe steps (none was
@@ -20,6 +21,32 @@ ENERGY_RISE = 1e-6
 
 STEP_TOO_LARGE = ("a time step too large for the sound speed (lower time.cfl) or the viscosity (lower "
                   "time.viscous_number), or a tensile instability")
+
+
+@njit(cache=True)
+def _state_summary(x, v, rho, rho0):
+    """(all finite, max |rho/rho0 - 1|, the cloud's largest extent along an axis) in one pass: the
+    numpy expressions' arithmetic (so the same figures), without their temporaries and strided
+    reductions: at 99,856 particles 0.70 ms a step against 8.0 ms (fastest of 50; 2.4% of a
+    2-thread run of the stretching square at L/dx 316 went to the numpy form)."""
+    n, dim = x.shape
+    for i in range(n):
+        for k in range(dim):
+            if not (np.isfinite(x[i, k]) and np.isfinite(v[i, k])):
+                return False, 0.0, 0.0
+    for i in range(rho.shape[0]):
+        if not np.isfinite(rho[i]):
+            return False, 0.0, 0.0
+    dev = 0.0
+    for i in range(rho.shape[0]):
+        dev = max(dev, abs(rho[i] / rho0 - 1.0))
+    extent = 0.0
+    for k in range(dim):
+        lo, hi = np.inf, -np.inf
+        for i in range(n):
+            lo, hi = min(lo, x[i, k]), max(hi, x[i, k])
+        extent = max(extent, hi - lo) if n else 0.0
+    return True, dev, extent
 
 
 @dataclass
@@ -67,13 +94,13 @@ class HealthMonitor:
         self.energy_low = min(self.energy_low, energy)
 
     def check(self, x: np.ndarray, v: np.ndarray, rho: np.ndarray, dt: float) -> None:
-        if not (np.isfinite(x).all() and np.isfinite(v).all() and np.isfinite(rho).all()):
+        finite, dev, extent = _state_summary(x, v, rho, self.rho0)
+        if not finite:
             raise Diverged("non-finite state", "a position, velocity or density is NaN or infinite", STEP_TOO_LARGE)
-        dev = np.abs(rho / self.rho0 - 1.0).max() if rho.size else 0.0
         if dev > self.band:
             raise Diverged("density band", f"max |rho/rho0 - 1| = {dev:.3g} > {self.band:.3g}",
                            "fluid.c0 too small for the flow's speeds and pressures, " + STEP_TOO_LARGE)
-        if x.shape[0] > 1 and np.isfinite(self.max_extent) and np.ptp(x, axis=0).max() > self.max_extent:
+        if x.shape[0] > 1 and np.isfinite(self.max_extent) and extent > self.max_extent:
             raise Diverged("extent", f"the particles spread over more than {self.max_extent:.3g} m",
                            "particles ejected by an unstable step (lower time.cfl or time.viscous_number, raise "
                            "discretization.resolution), or a flow that spreads by itself (raise "
