@@ -44,8 +44,9 @@ CASES = [
     # the wall and periodic cases, with the settings that issue 20 changed in their files named
     ("tank 10", "cases/hydrostatic_tank.yaml", ["discretization.resolution=10", "time.t_end=0.2",
                                                 "output.every=0.1"]),
+    # MG named: the case ships Morris since 2026-12-21 (MG before), so both trees run the same operator
     ("poiseuille 20", "cases/poiseuille.yaml", ["discretization.resolution=20", "time.t_end=0.05",
-                                                "output.every=0.025"]),
+                                                "output.every=0.025", "physics.viscous=monaghan_gingold"]),
     ("couette 20", "cases/couette.yaml", ["discretization.resolution=20", "time.t_end=0.05", "output.every=0.025"]),
     ("cavity 15", "cases/cavity.yaml", ["discretization.resolution=15", "time.t_end=0.2", "output.every=0.1"]),
     ("Taylor-Green 20", "cases/taylor_green.yaml", ["discretization.resolution=20", "time.t_end=0.1",
