@@ -330,9 +330,12 @@ class Boundary:
     search (wrapped cells, minimum-image pair vectors); ``"wall"`` handlers give the numba
     ``wall_pressure(sum_w, sum_wp, sum_rho_g_r, prm) -> p_w`` from Shepard sums over a wall
     particle's fluid neighbours (sum W, sum W p, sum W rho (g - a_w) . r_wf), which the pair
-    loop's wall pass calls, ``no_slip(opts)`` (True: the viscous term sees the wall velocity
-    2 u_w - u~ extrapolated from the fluid; False: fluid-wall pairs carry no viscous force) and
-    ``parameters(opts, domain)``. ``check(opts, domain)`` may refuse a set-up with a message
+    loop's wall pass calls, ``wall_viscosity(opts)`` (which velocity the fluid-wall viscous pairs
+    see: ``"extrapolated"``, 2 u_w - u~ from the fluid, no slip; ``"wall"``, the wall particle's
+    own u_w; None: fluid-wall pairs carry no viscous force, free slip) and
+    ``parameters(opts, domain)``. A handler written before ``wall_viscosity`` may give
+    ``no_slip(opts)`` instead (True: ``"extrapolated"``, False: None); read either through
+    :meth:`viscous_velocity`. ``check(opts, domain)`` may refuse a set-up with a message
     (ValueError). A free surface needs no handler.
     """
 
@@ -341,11 +344,28 @@ class Boundary:
     options: type[Options] = Options
     period: Callable[[Any, int], tuple[float, ...]] | None = None
     wall_pressure: Callable[..., float] | None = None
-    no_slip: Callable[[Any], bool] | None = None
+    wall_viscosity: Callable[[Any], str | None] | None = None
+    no_slip: Callable[[Any], bool] | None = None  # the older form of wall_viscosity
     parameters: Callable[[Any, Domain], np.ndarray] | None = None
     check: Callable[[Any, Domain], None] | None = None
     reference: str = ""
     conformance: tuple[dict, ...] = ()  # option sets sphflow.testing checks, besides the defaults if they are valid
+
+    def viscous_velocity(self, opts) -> str | None:
+        """The velocity the fluid-wall viscous pairs see with these options: ``"extrapolated"``,
+        ``"wall"`` or None (no fluid-wall viscous force), from ``wall_viscosity`` or ``no_slip``."""
+        if self.wall_viscosity is not None:
+            choice = self.wall_viscosity(opts)
+            if choice not in WALL_VISCOSITIES:
+                raise ValueError(f"boundary '{self.name}': wall_viscosity gave {choice!r}, not one of "
+                                 f"{', '.join(map(repr, WALL_VISCOSITIES))}")
+            return choice
+        if self.no_slip is not None and self.no_slip(opts):
+            return "extrapolated"
+        return None
+
+
+WALL_VISCOSITIES = ("extrapolated", "wall", None)  # what Boundary.wall_viscosity may give
 
 
 # --------------------------------------------------------------------------------------------

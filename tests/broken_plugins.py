@@ -254,7 +254,7 @@ def _wall_zero(sum_w, sum_wp, sum_rho_g_r, prm):
 
 def _wall(name, fn):
     return Boundary(name=name, role="wall", options=dummy_wall.WallOptions, wall_pressure=fn,
-                    no_slip=dummy_wall.no_slip, parameters=dummy_wall.parameters)
+                    wall_viscosity=dummy_wall.wall_viscosity, parameters=dummy_wall.parameters)
 
 
 WALL_NO_BODY_FORCE = _wall("wall_no_body_force", _wall_no_body_force)

@@ -66,7 +66,8 @@ def test_every_installed_boundary_handler_conforms(name, options):
     checks = testing.check_boundary(name, options=options)
     role = registry.get("boundary", name).role
     assert all(c.name.startswith(role + ":") for c in checks)
-    assert {c.name for c in checks if c.status != "pass"} <= {"wall: no-slip (Couette)"}  # needs a viscous term
+    needs_viscous = {"wall: no-slip (Couette)", "wall: viscous drag (Couette)"}
+    assert {c.name for c in checks if c.status != "pass"} <= needs_viscous
 
 
 @pytest.mark.parametrize("name,options", [p for p in option_sets("boundary")
@@ -74,18 +75,43 @@ def test_every_installed_boundary_handler_conforms(name, options):
 def test_every_wall_handler_conforms_with_a_viscous_term(name, options):
     # the viscous path compiles and keeps the rest; a no-slip handler keeps Couette flow steady
     checks = testing.check_boundary(name, options=options, viscous="monaghan_gingold")
-    couette = next(c for c in checks if c.name == "wall: no-slip (Couette)")
+    status = {c.name: c.status for c in checks}
     handler = registry.get("boundary", name)
-    assert couette.status == ("pass" if handler.no_slip(testing.base.options_of(handler, options)) else "skip")
+    velocity = handler.viscous_velocity(testing.base.options_of(handler, options))
+    assert status["wall: no-slip (Couette)"] == ("pass" if velocity == "extrapolated" else "skip")
+    assert status["wall: viscous drag (Couette)"] == ("skip" if velocity is None else "pass")
 
 
-def test_a_loop_that_drops_the_walls_viscous_pairs_fails_the_couette_check(monkeypatch):
+def _loop_without_wall_viscosity(monkeypatch):
     from sphflow.loop.scheme import Scheme
 
     loop_spec = Scheme.loop_spec
-    monkeypatch.setattr(Scheme, "loop_spec", lambda self, dim: dataclasses.replace(loop_spec(self, dim), no_slip=False))
-    check = next(c for c in testing.boundary_checks("dummy_wall", viscous="morris") if c.name.endswith("(Couette)"))
+    monkeypatch.setattr(Scheme, "loop_spec",
+                        lambda self, dim: dataclasses.replace(loop_spec(self, dim), wall_viscosity=None))
+
+
+def test_a_loop_that_drops_the_walls_viscous_pairs_fails_the_couette_check(monkeypatch):
+    _loop_without_wall_viscosity(monkeypatch)
+    checks = testing.boundary_checks("dummy_wall", viscous="morris")
+    check = next(c for c in checks if c.name == "wall: no-slip (Couette)")
     assert check.status == "fail" and check.value > 0.5  # 0.76 nu S / dx at the first row
+
+
+def test_a_loop_that_drops_the_wall_velocity_pairs_fails_the_drag_check(monkeypatch):
+    _loop_without_wall_viscosity(monkeypatch)
+    checks = testing.boundary_checks("dummy_wall", options={"slip": "wall_velocity"}, viscous="artificial")
+    drag = next(c for c in checks if c.name == "wall: viscous drag (Couette)")
+    assert drag.status == "fail" and "must be > 0" in drag.detail
+
+
+def test_a_handler_written_before_wall_viscosity_keeps_its_no_slip():
+    from sphflow.plugin import Boundary
+
+    legacy = Boundary(name="legacy", role="wall", no_slip=lambda opts: opts == "sticky")
+    assert legacy.viscous_velocity("sticky") == "extrapolated" and legacy.viscous_velocity("slippery") is None
+    assert Boundary(name="none", role="wall").viscous_velocity(None) is None
+    with pytest.raises(ValueError, match="wall_viscosity gave 'ghost'"):
+        Boundary(name="typo", role="wall", wall_viscosity=lambda opts: "ghost").viscous_velocity(None)
 
 
 @pytest.mark.slow

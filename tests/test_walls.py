@@ -147,6 +147,27 @@ def test_a_force_along_a_periodic_axis_needs_a_no_slip_wall(tmp_path):
     assert "accelerate forever" in err
 
 
+def test_walls_of_their_own_velocity_resist_a_force_along_a_periodic_axis():
+    res = sphflow("validate", POISEUILLE, "--set", "physics.boundaries.0.slip=wall_velocity")
+    assert res.returncode == 0, res.stderr
+
+
+def test_the_budget_counts_the_viscous_pairs_of_walls_of_their_own_velocity():
+    """acc_wall_viscous (the energy budget's fluid-wall viscous work) is what the wall pairs add
+    to the viscous acceleration: the walls' own velocity against free slip, in Couette flow."""
+    from sphflow.loop.scheme import choose
+    from sphflow.testing.boundaries import _couette_flow
+
+    def flow(slip):
+        return _couette_flow(choose("boundary", "dummy_wall", {"slip": slip}), choose("kernel", "gaussian"),
+                             choose("eos", "linear"), choose("viscous", "artificial"), 1e-3)[0]
+
+    own, free = flow("wall_velocity"), flow("free_slip")
+    part = own.split.acc_wall_viscous
+    assert np.abs(part).max() > 0.0
+    np.testing.assert_allclose(own.acc_viscous - free.acc_viscous, part, rtol=0, atol=1e-12 * np.abs(part).max())
+
+
 def test_a_wall_moving_across_itself_is_refused():
     from sphflow.model.checks import moving_walls_are_tangent
     from sphflow.model.compose import compose

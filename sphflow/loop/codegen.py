@@ -51,7 +51,7 @@ class LoopSpec:
     targets: tuple[tuple[str, str], ...]  # (scheme slot, target) of every term the loop imports (sphflow.model.terms)
     uses_d2w: bool = False
     diffusion_gradient: bool = False  # the diffusion term needs the renormalised density gradient
-    no_slip: bool = False  # fluid-wall pairs carry the viscous force (wall velocity extrapolated)
+    wall_viscosity: str | None = None  # the velocity fluid-wall viscous pairs see (Boundary.wall_viscosity); None: none
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis; () for none
     shifting_surface: bool = False  # the shift detects a free surface and keeps particles inside it
 
@@ -134,7 +134,8 @@ def source_for(spec: LoopSpec) -> str:
     imports.append("# plugin sources: " + " ".join(s[:16] for s in stamps))
     flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w, "BETA": not _zero_beta(spec),
              "DIFFUSION": spec.has("diffusion"), "GRADIENT": spec.diffusion_gradient,
-             "WALLS": spec.has("wall"), "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
+             "WALLS": spec.has("wall"), "WALL_VISCOUS": spec.wall_viscosity is not None,
+             "NO_SLIP": spec.wall_viscosity == "extrapolated", "PERIODIC": bool(spec.periodic_axes),
              "SPLIT": spec.splits,
              "SHIFTING": spec.has("shifting"), "SHIFTING_SURFACE": spec.shifting_surface}
     period = tuple(spec.period) or (0.0,) * spec.dim

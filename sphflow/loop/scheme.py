@@ -90,7 +90,7 @@ class SchemeBase:
             targets=tuple((slot, c.target) for slot, c in chosen if c is not None),
             uses_d2w=bool(op and op.plugin.uses_d2w),
             diffusion_gradient=bool(dd and dd.plugin.needs_gradient),
-            no_slip=bool(wall and wall.plugin.no_slip(wall.opts)),
+            wall_viscosity=wall.plugin.viscous_velocity(wall.opts) if wall else None,
             period=tuple(self.period) if any(p > 0 for p in self.period) else (),
             shifting_surface=bool(self.shifting and self.shifting.plugin.free_surface(self.shifting.opts)),
         )

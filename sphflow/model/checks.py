@@ -385,17 +385,31 @@ def pushed_axes(forces, period: np.ndarray, x: np.ndarray) -> dict[int, float]:
 
 
 def periodic_forces_are_resisted(model: Model, start: Start) -> None:
-    """Without a no-slip wall to resist it, a body force with a mean along a periodic axis
-    accelerates the fluid forever."""
+    """Without a wall whose viscous force resists it, a body force with a mean along a periodic
+    axis accelerates the fluid forever."""
     period = np.array(model.period)
     if not model.forces or not np.any(period > 0):
         return
     P, wall = start.particles, model.wall
     for axis, mean in pushed_axes(model.scheme().forces, period, P.x[P.fluid]).items():
-        if wall is None or not wall.plugin.no_slip(wall.opts):
+        if wall is None or wall.plugin.viscous_velocity(wall.opts) is None:
             raise refuse(model.case, "physics.forces",
                          f"the body force has a mean {mean:.3g} m/s^2 along the periodic axis {'xyz'[axis]} and no "
                          f"no-slip wall resists it: the fluid would accelerate forever")
+
+
+def super_stepping_at_walls(model: Model, start: Start) -> None:
+    """A super-stepping integrator's viscous stages (RightHandSide.viscous) recompute the walls'
+    state only for the extrapolated no-slip velocity; walls whose viscous pairs see their own
+    velocity would take the last right-hand side's wall density and volume into the stages, not
+    what a whole right-hand side would give there."""
+    wall = model.wall
+    if (getattr(model.integrator.plugin, "lifts_viscous_limit", False) and model.viscous is not None
+            and wall is not None and wall.plugin.viscous_velocity(wall.opts) == "wall"):
+        raise refuse(model.case, "time.integrator",
+                     f"'{model.integrator.name}' super-steps the viscous term, and its viscous stages do not "
+                     f"recompute the state of walls whose viscous pairs see the walls' own velocity "
+                     f"('{wall.name}' with these options): use kick_drift_kick")
 
 def super_stepping_reaches(model: Model, start: Start) -> None:
     """An integrator that super-steps the viscous term can take the largest step of the case with
@@ -429,7 +443,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
     scene_gives_its_reference, scene_data_available, sampled_points_inside_the_domain, periodic_forces_are_resisted,
-    super_stepping_reaches, step_integrals_on_the_trajectory,
+    super_stepping_reaches, super_stepping_at_walls, step_integrals_on_the_trajectory,
 ]
 
 

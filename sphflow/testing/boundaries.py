@@ -47,6 +47,12 @@ pressure of rho_n, rho then advanced with the kicked velocity, neutrally stable 
     a quarter of what a first row left to carry the wall's shear stress alone gets (free slip).
     Measured with dummy_wall (Adami's 2 u_w - u~, not exact for a linear profile near the wall):
     MG 0.059, Morris 0.014 nu S / dx at the first row; with free slip instead 0.81 and 0.76.
+    Walls whose viscous pairs see their own velocity (``wall_viscosity`` "wall") skip it: they
+    are not exact for a linear profile either, and are not meant to impose no slip.
+``wall: viscous drag (Couette)`` (with a viscous operator, for a handler whose walls carry it)
+    In the same flow the fluid-wall viscous part of each fluid particle's acceleration
+    (``acc_wall_viscous``) must pull it towards the nearer wall's velocity, never away (to
+    round-off), and be nonzero somewhere: a wall viscosity of the wrong sign feeds energy in.
 
 A ``periodic`` handler, with the options it declares in ``conformance`` (a periodic handler's
 period has no default), on a lattice of spacing dx = (shortest period) / 16 that fills the period:
@@ -82,6 +88,7 @@ H, WIDTH, ROWS, G, RHO0 = 1.0, 2.0, 10, 9.81, 1000.0
 C0 = 10.0 * math.sqrt(G * H)
 CFL = 0.25
 ROUNDOFF = 1e-12
+SHEAR = 1.0  # S of the Couette checks, 1/s
 PERIOD_CELLS = 16
 SHIFT = (0.37, 0.61, 0.29)
 
@@ -220,18 +227,15 @@ def _wall_checks(label, handler: Boundary, chosen: Chosen, kernel, eos, viscous,
               f"F_wall / (M g) at t = 0: y {f0y:.5f} (bound |F_y/Mg - 1| <= dx/4H = {dx / (4 * H):g}), x {f0x:.1e} "
               f"(bound {ROUNDOFF:g}); mean over the run y {r['f_mean'][1]:.5f}", abs(f0y - 1.0)),
         _couette(label, chosen, kernel, eos, viscous, nu),
+        _wall_drag(label, chosen, kernel, eos, viscous, nu),
     ]
 
 
-def _couette(label, chosen: Chosen, kernel, eos, viscous, nu) -> Check:
+def _couette_flow(chosen: Chosen, kernel, eos, viscous, nu):
     """Plane Couette flow u_x = S y between the handler's walls, at rest below and sliding at S H
-    above, periodic along x: steady, so every viscous acceleration must vanish."""
-    name = "wall: no-slip (Couette)"
-    if viscous is None:
-        return Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)")
-    if not chosen.plugin.no_slip(chosen.opts):
-        return Check(label, "boundary", name, 2, "skip", "free slip: the walls carry no viscous force")
-    dx, shear, columns = H / ROWS, 1.0, PERIOD_CELLS
+    above, periodic along x, H/dx = ROWS: one right-hand side of it, the fluid's velocity, and
+    the scale nu S / dx of the acceleration of a row that carries the wall's shear stress alone."""
+    dx, shear, columns = H / ROWS, SHEAR, PERIOD_CELLS
     h = kernel.plugin.default_h_over_dx * dx
     layers = math.ceil(kernel.plugin.support * h / dx - 1e-9)
     fluid = _cells((0.0, 0.0), (columns, ROWS), dx)
@@ -246,11 +250,42 @@ def _couette(label, chosen: Chosen, kernel, eos, viscous, nu) -> Check:
                     wall_parameters=_wall_parameters(chosen, dx, h, kernel))
     rhs = RightHandSide(n, Physics(dim=2, h=h, rho0=RHO0, c0=C0, mu=RHO0 * nu), scheme, n_fluid=nf)
     rhs(0.0, x, v, rho, rho * dx * dx)
-    scale = nu * shear / dx  # the acceleration of a row that carries the wall's shear stress alone
+    return rhs, v[:nf, 0], fluid[:, 1], nu * shear / dx
+
+
+def _couette(label, chosen: Chosen, kernel, eos, viscous, nu) -> Check:
+    """Steady Couette flow: at walls that impose no slip every viscous acceleration vanishes."""
+    name = "wall: no-slip (Couette)"
+    if viscous is None:
+        return Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)")
+    if chosen.plugin.viscous_velocity(chosen.opts) != "extrapolated":
+        return Check(label, "boundary", name, 2, "skip", "the walls impose no slip only with the extrapolated "
+                                                          "velocity (free slip, or their own velocity)")
+    rhs, _, _, scale = _couette_flow(chosen, kernel, eos, viscous, nu)
     worst = float(np.abs(rhs.acc_viscous).max() / scale)
     return Check(label, "boundary", name, 2, verdict(worst <= 0.25),
                  f"max |a_visc| = {worst:.3g} nu S / dx in steady Couette flow, H/dx = {ROWS} (bound 1/4: a wall "
                  f"that imposed no slip would leave the first row about 1 nu S / dx)", worst)
+
+
+def _wall_drag(label, chosen: Chosen, kernel, eos, viscous, nu) -> Check:
+    """Couette flow again: a wall that carries viscous force drags each fluid particle it acts
+    on towards its own velocity (the fluid-wall viscous part, ``acc_wall_viscous``, has the sign
+    of u_wall - u along the flow), and acts on some."""
+    name = "wall: viscous drag (Couette)"
+    if viscous is None:
+        return Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)")
+    if chosen.plugin.viscous_velocity(chosen.opts) is None:
+        return Check(label, "boundary", name, 2, "skip", "free slip: the walls carry no viscous force")
+    rhs, u, y, scale = _couette_flow(chosen, kernel, eos, viscous, nu)
+    u_wall = np.where(y < 0.5 * H, 0.0, SHEAR * H)  # the nearer wall's velocity
+    a = rhs.split.acc_wall_viscous[:, 0] / scale
+    against = float(np.max(-a * np.sign(u_wall - u), initial=0.0))  # the largest push away from it
+    acted = float(np.abs(a).max())
+    return Check(label, "boundary", name, 2, verdict(against <= ROUNDOFF * max(acted, 1.0) and acted > ROUNDOFF),
+                 f"fluid-wall viscous acceleration along the flow: largest {acted:.3g} nu S / dx (must be > 0), "
+                 f"largest away from the nearer wall's velocity {against:.3g} (must be 0 to round-off), "
+                 f"H/dx = {ROWS}", against)
 
 
 def _lattice_offsets(radius_over_dx: float, dim: int) -> int:

@@ -7,7 +7,8 @@ neighbours f with the hydrostatic correction of the body force (their eq. 27),
 
 its density from the equation of state, and for the viscous term (no-slip) the velocity
 2 u_w - u~_w, u~_w = sum_f u_f W_wf / sum_f W_wf, so the fluid sees the prescribed wall velocity
-u_w at the wall surface (their eq. 22-23). Free slip drops the fluid-wall viscous pairs. With
+u_w at the wall surface (their eq. 22-23). Free slip drops the fluid-wall viscous pairs;
+``wall_velocity`` keeps them with the wall particle's own velocity u_w (see the option). With
 ``nonnegative_pressure`` the wall pressure is clamped at zero (see the option). The
 continuity and pressure terms use u_w itself. Walls do not move (a_w = 0); a wall may slide
 along itself with a constant prescribed velocity (Couette flow).
@@ -22,7 +23,23 @@ from sphflow.plugin import Boundary, Options
 
 
 class WallOptions(Options):
-    slip: Literal["no_slip", "free_slip"] = "no_slip"
+    slip: Literal["no_slip", "free_slip", "wall_velocity"] = "no_slip"
+    """What the viscous term does at the wall: ``no_slip`` (Adami's extrapolated 2 u_w - u~),
+    ``free_slip`` (no fluid-wall viscous pairs), ``wall_velocity`` (fluid-wall pairs with the
+    wall particle's own velocity u_w).
+
+    Why ``wall_velocity``: it is what the peer codes' dam breaks do. PySPH's WCSPHScheme
+    (pysph/sph/scheme.py, get_equations) sums its MomentumEquation, artificial viscosity
+    included, over ``sources=all = fluids + solids`` with the solids' own velocity; DualSPHysics'
+    dynamic boundaries (JSphCpu.cpp, Interaction_ForcesCpuT: "Interaction Fluid-Bound") call the
+    same InteractionForcesFluid on the boundary particles, with their velocity (zero for a fixed
+    wall) and the viscosity times ViscoBoundFactor. With Monaghan's artificial viscosity, which
+    acts on approaching pairs only, that damps a particle's approach to the wall (what free slip
+    lacks: lone particles cross it) and gives a weaker tangential drag than the extrapolated
+    no-slip, whose ghost velocity doubles the shear at the wall: at dam-break resolutions the
+    operator's equivalent viscosity alpha h c0 / 8 is thousands of times water's, so the
+    extrapolated no-slip acts as a floor friction a real floor does not have (docs/validation/
+    dam_break.md, the impact's knobs)."""
     nonnegative_pressure: bool = False
     """Clamp the extrapolated wall pressure at p_w >= 0 (off by default: Adami's eq. 27 as is).
 
@@ -49,8 +66,11 @@ def wall_pressure(sum_w, sum_wp, sum_rho_g_r, prm):
     return p_w
 
 
-def no_slip(opts):
-    return opts.slip == "no_slip"
+_WALL_VISCOSITY = {"no_slip": "extrapolated", "wall_velocity": "wall", "free_slip": None}
+
+
+def wall_viscosity(opts):
+    return _WALL_VISCOSITY[opts.slip]
 
 
 def parameters(opts, domain):
@@ -67,9 +87,9 @@ DUMMY_WALL = Boundary(
     role="wall",
     options=WallOptions,
     wall_pressure=wall_pressure,
-    no_slip=no_slip,
+    wall_viscosity=wall_viscosity,
     parameters=parameters,
     check=check,
     reference="Adami, Hu & Adams, J. Comput. Phys. 231, 7057-7075 (2012), eqs. 22-28",
-    conformance=({"slip": "free_slip"},),
+    conformance=({"slip": "free_slip"}, {"slip": "wall_velocity"}),
 )
