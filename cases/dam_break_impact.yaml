@@ -11,6 +11,9 @@
 # time-step limit that does not bind); delta-SPH: Antuono's diffusion, delta 0.1. Of the knobs tried
 # at H/dx 20 and 40 (docs/validation/dam_break.md) this is the one that runs to T = 8: alpha = 0.02
 # (Marrone et al. 2011) diverges at T = 6.8 at H/dx 40, free-slip walls at T = 4.2-5.3.
+# The walls' own velocity in their viscous pairs (dummy_wall slip: wall_velocity, PySPH's and
+# DualSPHysics' practice) completes too but arrives at T = 3.02 (2.95 with nonnegative_pressure)
+# at H/dx 40, its budget open by 2.5-7.2e-2: not shipped either.
 # NOT REPRODUCED as shipped: the impact comes 30% late and the plateau after it is half of Buchner's
 # (the no-slip walls' artificial viscosity acts as a floor friction that takes 36% of the potential
 # energy released; free-slip walls arrive on time but let particles through: docs/validation/

@@ -29,7 +29,8 @@ DISCRETISATION_SPREAD = {"impact_time": 0.202 + 0.002, "plateau": 0.084 + 0.130}
 LATE_IMPACT = ("known: the surge reaches the far wall late (impact T = 3.43 at H/dx 20, 3.22 at 40, Buchner "
                "2.48): the no-slip walls under the artificial viscosity take 36-51% of the potential energy "
                "released (wall viscous work), which likely slows the front; free slip reaches the wall on time "
-               "(T = 2.54) but drives particles through the walls until the run diverges")
+               "(T = 2.54) but drives particles through the walls until the run diverges; the walls' own velocity in "
+               "their viscous pairs (slip: wall_velocity) arrives at T = 3.21 at H/dx 20, 3.02 at 40")
 
 
 @pytest.fixture(scope="module")

@@ -39,7 +39,11 @@ class WallOptions(Options):
     no-slip, whose ghost velocity doubles the shear at the wall: at dam-break resolutions the
     operator's equivalent viscosity alpha h c0 / 8 is thousands of times water's, so the
     extrapolated no-slip acts as a floor friction a real floor does not have (docs/validation/
-    dam_break.md, the impact's knobs)."""
+    dam_break.md, the impact's knobs). Measured there, it does not fix the impact case: the surge
+    arrives at T = 3.02 (2.95 with ``nonnegative_pressure``) against no-slip's 3.22 and Buchner's
+    2.48 at H/dx 40, the walls' viscous pairs still taking 40-55% of the potential energy released
+    (the term acts on every approaching fluid-wall pair: the impact and the splash approach the
+    walls too)."""
     nonnegative_pressure: bool = False
     """Clamp the extrapolated wall pressure at p_w >= 0 (off by default: Adami's eq. 27 as is).
 
