@@ -12,10 +12,6 @@ pairs within the cut-off again).
 
     python benchmarks/loop_ab.py --old /path/to/checkout cases/poiseuille.yaml --resolution 60
 
-``--pair-evaluation symmetric`` adds this tree's symmetric loop (``discretization.pair_evaluation``,
-each pair evaluated once for both particles) to the alternation, on the same particles, and prints
-its largest difference from this tree's gather in ulps of max |acc| (the sums' order differs).
-
 ``--reference`` adds ../shared/bench/reference_loop.py's ``rhs_list`` to the alternation, on its
 own jittered lattice of the same particle count with its list built once (so without the
 reference's list cost), and prints each loop's pairs per second over the reference's.
@@ -56,11 +52,10 @@ def main() -> None:
     ap.add_argument("--resolution", type=int, required=True)
     ap.add_argument("--calls", type=int, default=300, help="calls of each loop, alternating")
     ap.add_argument("--reference", action="store_true", help="also the reference loop, pairs per second over its")
-    ap.add_argument("--pair-evaluation", choices=("gather", "symmetric"), default="gather",
-                    help="symmetric: also this tree's symmetric loop")
     args = ap.parse_args()
-    sets = [f"discretization.resolution={args.resolution}", "output.diagnostics=[energy]"]
-    sim = Simulation(compose(load_case(args.case, parse_overrides(sets))))
+    case = load_case(args.case, parse_overrides([f"discretization.resolution={args.resolution}",
+                                                 "output.diagnostics=[energy]"]))
+    sim = Simulation(compose(case))
     P, r = sim.particles, sim.rhs_fn
     sim.rhs(0.0, P.x, P.v, P.rho)  # fills the neighbour list and the wall state
     real = codegen.files
@@ -90,9 +85,6 @@ def main() -> None:
         calls["first viscous"] = first_viscous
         assert np.array_equal(viscous, r.avisc_all), "the viscous entry gives another viscous acceleration"
     pairs = {"old": int(r.npairs.sum()), "new": int(r.npairs.sum())}
-    if args.pair_evaluation == "symmetric":
-        calls["symmetric"] = _symmetric_call(args.case, sets, acc["new"])
-        pairs["symmetric"] = pairs["new"]  # the same pairs, each evaluated once for both rows
     if args.reference:
         calls["reference"], pairs["reference"] = _reference_call(P.n)
         calls["reference"]()  # compiled or loaded from its cache
@@ -107,9 +99,6 @@ def main() -> None:
     print(f"{args.case.stem}, resolution {args.resolution}: {nf} fluid, {P.n - nf} wall particles; "
           f"old {1e3 * lo['old']:.3f} / {1e3 * mid['old']:.3f} ms, new {1e3 * lo['new']:.3f} / {1e3 * mid['new']:.3f} ms "
           f"(min / median); new / old {lo['new'] / lo['old']:.3f} / {mid['new'] / mid['old']:.3f}")
-    if "symmetric" in calls:
-        print(f"symmetric {1e3 * lo['symmetric']:.3f} / {1e3 * mid['symmetric']:.3f} ms (min / median); over new "
-              f"(gather) {lo['symmetric'] / lo['new']:.3f} / {mid['symmetric'] / mid['new']:.3f}")
     if "viscous" in calls:
         print(f"viscous only {1e3 * lo['viscous']:.3f} / {1e3 * mid['viscous']:.3f} ms (min / median); "
               f"over new {lo['viscous'] / lo['new']:.3f} / {mid['viscous'] / mid['new']:.3f}; the first of a V step "
@@ -119,24 +108,7 @@ def main() -> None:
         rate = {k: pairs[k] / lo[k] for k in calls if k in pairs}
         print(f"reference rhs_list: {pairs['reference']} pairs, {1e3 * lo['reference']:.3f} / "
               f"{1e3 * mid['reference']:.3f} ms; pairs per second (fastest call) over the reference's: "
-              f"old {rate['old'] / rate['reference']:.3f}, new {rate['new'] / rate['reference']:.3f}"
-              + (f", symmetric {rate['symmetric'] / rate['reference']:.3f}" if "symmetric" in rate else ""))
-
-
-def _symmetric_call(case: Path, sets: list[str], gather_acc: np.ndarray):
-    """One call of this tree's symmetric loop on the same case's particles (a second Simulation,
-    its own list and buffers), after checking its acc against the gather's (printed in ulps)."""
-    sim = Simulation(compose(load_case(case, parse_overrides(sets + ["discretization.pair_evaluation=symmetric"]))))
-    P, r = sim.particles, sim.rhs_fn
-    sim.rhs(0.0, P.x, P.v, P.rho)
-    args = (P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion, r.grad, r.wprm,
-            r.n_fluid, r.neighbours.offsets, r.neighbours.nbr, r.drho_all, r.acc_all, r.avisc_all, r.npairs)
-    call = lambda: r.loop.rhs(*args, *r.loop_extras())  # noqa: E731
-    call()
-    scale = np.abs(gather_acc).max()
-    print(f"symmetric against gather: largest |acc| difference {np.abs(r.acc_all - gather_acc).max():.3g}, "
-          f"{np.abs(r.acc_all - gather_acc).max() / np.spacing(scale):.1f} ulps of max |acc| = {scale:.3g}")
-    return call
+              f"old {rate['old'] / rate['reference']:.3f}, new {rate['new'] / rate['reference']:.3f}")
 
 
 def _reference_call(n: int):

@@ -3,7 +3,7 @@
 the term table, derived by :func:`case_model` (sphflow's own :data:`Case` from
 :data:`sphflow.model.terms.TERMS`).
 """
-from typing import Annotated, Any, ClassVar, Literal  # no __future__ annotations: case_model reads the sections' as objects
+from typing import Annotated, Any, ClassVar  # no __future__ annotations: case_model reads the sections' as objects
 
 import yaml
 from pydantic import AfterValidator, BaseModel, BeforeValidator, Field, PrivateAttr
@@ -84,10 +84,6 @@ class _Discretization(Section):
     h_over_dx: Real | None = Field(None, gt=0, description="smoothing length over spacing; kernel default if unset")
     h_scaling: HScaling | None = Field(None, description="h/dx = h_over_dx (dx_ref / dx)^(1 - exponent), dx_ref the "
                                                          "spacing at reference_resolution; null keeps h/dx fixed")
-    pair_evaluation: Literal["gather", "symmetric"] = Field(
-        "gather", description="gather: every fluid particle sums over its neighbours, each pair evaluated twice; "
-                              "symmetric: each pair evaluated once for both particles (a scatter ordered by cell "
-                              "colours, deterministic at any thread count): the same terms, summed in another order")
 
 
 class _Physics(Section):

@@ -31,7 +31,6 @@ import os
 import re
 import sys
 import tempfile
-import textwrap
 from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
@@ -55,7 +54,6 @@ class LoopSpec:
     no_slip: bool = False  # fluid-wall pairs carry the viscous force (wall velocity extrapolated)
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis; () for none
     shifting_surface: bool = False  # the shift detects a free surface and keeps particles inside it
-    symmetric: bool = False  # each pair of fluid particles evaluated once for both (a scatter by cell colours)
 
     def has(self, slot: str) -> bool:
         """Whether the loop holds that term (a term the case leaves out is dropped from the source)."""
@@ -137,36 +135,17 @@ def source_for(spec: LoopSpec) -> str:
     flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w, "BETA": not _zero_beta(spec),
              "DIFFUSION": spec.has("diffusion"), "GRADIENT": spec.diffusion_gradient,
              "WALLS": spec.has("wall"), "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
-             "SPLIT": spec.splits, "SYMMETRIC": spec.symmetric,
+             "SPLIT": spec.splits,
              "SHIFTING": spec.has("shifting"), "SHIFTING_SURFACE": spec.shifting_surface}
     period = tuple(spec.period) or (0.0,) * spec.dim
-    # the per-particle sum twice from the same lines: the whole right-hand side's (gather, or the
-    # symmetric scatter), and the viscous term's alone (a super-stepping integrator's stages,
-    # always gather), so none carries a runtime switch
-    sums = [_particle_sum(spec.dim, {**flags, "FULL": full, "SCATTER": full and spec.symmetric}, period)
+    # the per-particle sum twice from the same lines: the whole right-hand side's, and the viscous
+    # term's alone (a super-stepping integrator's stages), so neither carries a runtime switch
+    fragment = _template("particle_sum.py.tmpl")
+    sums = [render(fragment, spec.dim, {**flags, "FULL": full}, {}, period).rstrip()
             for full in (True, False) if full or flags["VISCOUS"]]
     return render(_template("pair_loop.py.tmpl"), spec.dim, flags,
                   {"imports": "\n".join(imports), "dim": spec.dim, "support": repr(spec.support),
                    "period": repr(period), "particle_sums": "\n\n\n".join(sums)}, period)
-
-
-# the pair terms seen from row i (r_ij, u_ij; row j's values "_j") and, for the symmetric loop's
-# scatter, from row j (r_ji = -r_ij, u_ji = -u_ij; its sums in locals ending in "j")
-_SIDES = {"i": {"me": "i", "other": "j", "s": "", "r": "rx", "u": "ux"},
-          "j": {"me": "j", "other": "i", "s": "j", "r": "sx", "u": "su"}}
-
-
-def _particle_sum(dim: int, flags: dict[str, bool], period: tuple[float, ...]) -> str:
-    """One rendering of the per-particle sum: its pair terms for row i, and with SCATTER for row
-    j too (fluid pairs only: no wall lines), both from the same lines; its closing rates."""
-    terms = _template("pair_terms.py.tmpl")
-    fields = {"terms_i": render(terms, dim, flags, _SIDES["i"], period).rstrip("\n"),
-              "terms_j": "",
-              "finish": render(_template("particle_finish.py.tmpl"), dim, flags, {}, period).rstrip("\n")}
-    if flags["SCATTER"]:
-        fluid_only = {**flags, "WALLS": False, "NO_SLIP": False}
-        fields["terms_j"] = textwrap.indent(render(terms, dim, fluid_only, _SIDES["j"], period).rstrip("\n"), "    ")
-    return render(_template("particle_sum.py.tmpl"), dim, flags, fields, period).rstrip()
 
 
 def _template(name: str) -> str:

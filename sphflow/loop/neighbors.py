@@ -94,23 +94,6 @@ class CellList:
         return shape
 
 
-def cells_by_colour(shape: np.ndarray, periodic: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The cells (ids in the binning's order) grouped by colour, and each colour's start in that
-    list. A cell's colour is its coordinates mod 3 per axis, so two cells of one colour are >= 3
-    apart along some axis and their 3**dim blocks of neighbour cells are disjoint. Across a
-    periodic seam that holds only for a cell count that is a multiple of 3: there the leftover
-    cells (1 or 2, at the top of the axis) take colours of their own."""
-    coords = np.unravel_index(np.arange(int(np.prod(shape))), tuple(int(s) for s in shape))
-    colour = np.zeros(coords[0].shape, np.int64)
-    for k, ck in enumerate(coords):
-        whole = 3 * (int(shape[k]) // 3) if periodic[k] else int(shape[k])
-        per_axis = 3 + (int(shape[k]) - whole)
-        colour = colour * per_axis + np.where(ck < whole, ck % 3, 3 + ck - whole)
-    cells = np.argsort(colour, kind="stable")
-    start = np.searchsorted(colour[cells], np.arange(colour.max() + 2))
-    return start.astype(np.int64), cells.astype(np.int64)
-
-
 @njit(parallel=True, cache=True)
 def _max_displacement2(x, x_ref, period):
     """Largest squared displacement since the list was built (minimum image on periodic axes,
@@ -142,8 +125,6 @@ class NeighbourList:
         self.x_ref = np.zeros((n, dim))
         self.valid = False
         self.builds = 0
-        self._colours_at = -1  # the build that colour_cells() last coloured
-        self._colours = (np.zeros(1, np.int64), np.zeros(0, np.int64))
 
     def invalidate(self) -> None:
         """After particles were reordered: indices in the list no longer name them."""
@@ -164,10 +145,3 @@ class NeighbourList:
         self.x_ref[:] = x
         self.valid = True
         self.builds += 1
-
-    def colour_cells(self) -> tuple[np.ndarray, np.ndarray]:
-        """(colour start, cells by colour) of the last build's cells (:func:`cells_by_colour`), once per build."""
-        if self._colours_at != self.builds:
-            self._colours = cells_by_colour(self.cells.shape, self.cells.periodic)
-            self._colours_at = self.builds
-        return self._colours

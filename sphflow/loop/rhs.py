@@ -76,8 +76,6 @@ class RightHandSide:
         self.vv = np.zeros((n, phys.dim)) if wall else np.zeros((1, phys.dim))
         self.grad = np.zeros((n, phys.dim)) if dd and dd.plugin.needs_gradient else np.zeros((1, phys.dim))
         self.npairs = np.zeros(n, np.int64)
-        # the symmetric loop's per-row sums (pressure, viscous, divergence, diffusion, the wall parts)
-        self.sums = np.zeros((n, 4 * phys.dim + 3)) if spec.symmetric else None
         self.evaluations = 0  # passes of the pair loop: whole right-hand sides and viscous ones
         self.viscous_evaluations = 0  # of which viscous only (:meth:`viscous`)
         # viscous(): the pairs within the cut-off at the last right-hand side's positions (count per
@@ -97,22 +95,14 @@ class RightHandSide:
             for force, prm in self.forces:
                 force.add(x, t, prm, self.g)
             self.gmax = float(np.sqrt((self.g[:nf] ** 2).sum(axis=1).max())) if nf else 0.0
+        split = () if self.split is None else (self.split.all,)
         self.loop.rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
                       self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all, self.avisc_all,
-                      self.npairs, *self.loop_extras())
+                      self.npairs, *split)
         if self.forces:
             self.acc += self.g[:nf]
         self.evaluations += 1
         return self.acc, self.drho
-
-    def loop_extras(self) -> tuple:
-        """The loop's arguments after ``npairs``: the budget's parts where it splits them, and for
-        the symmetric loop its sums and the cells of the last list build by colour."""
-        split = () if self.split is None else (self.split.all,)
-        if self.sums is None:
-            return split
-        cells = self.neighbours.cells
-        return (*split, self.sums, *self.neighbours.colour_cells(), cells.start, cells.order)
 
     def viscous(self, x, v, rho, m):
         """The viscous part of dv/dt of the fluid alone (``acc_viscous``, overwritten by the next

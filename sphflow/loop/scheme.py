@@ -74,7 +74,6 @@ class SchemeBase:
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis
     wall_parameters: Any = None  # the wall handler's parameters(opts, domain), computed by compose
     forces: tuple = field(default_factory=tuple)  # (Force, prm) pairs
-    pair_evaluation: str = "gather"  # or "symmetric": each pair of fluid particles evaluated once for both
     term_table: ClassVar[tuple[Term, ...]]  # the term table its slots come from
 
     def __post_init__(self):
@@ -94,7 +93,6 @@ class SchemeBase:
             no_slip=bool(wall and wall.plugin.no_slip(wall.opts)),
             period=tuple(self.period) if any(p > 0 for p in self.period) else (),
             shifting_surface=bool(self.shifting and self.shifting.plugin.free_surface(self.shifting.opts)),
-            symmetric=self.pair_evaluation == "symmetric",
         )
 
 

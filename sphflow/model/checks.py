@@ -421,18 +421,6 @@ def step_integrals_on_the_trajectory(model: Model, start: Start) -> None:
                              "viscous stages): use rk4 or kick_drift_kick for an energy budget")
 
 
-def symmetric_pairs_without_viscous_stages(model: Model, start: Start) -> None:
-    """A super-stepping integrator's viscous stages evaluate the viscous term alone in gather form,
-    bit for bit the whole right-hand side's only if that is a gather too; the symmetric loop sums
-    the same terms in another order, so its stages and its whole right-hand sides would disagree."""
-    if (model.case.discretization.pair_evaluation == "symmetric"
-            and getattr(model.integrator.plugin, "lifts_viscous_limit", False)):
-        raise refuse(model.case, "discretization.pair_evaluation",
-                     f"'symmetric' with integrator '{model.integrator.name}', whose viscous stages evaluate the "
-                     "viscous term alone in gather form (their sums would round otherwise than the whole "
-                     "right-hand side's): use 'gather', or an integrator without super-stepped viscous stages")
-
-
 CHECKS: list[Callable[[Model, Start], None]] = [
     kernel_fits_dimension, kernel_is_wide_enough, required_plugins, viscosity, diagnostics_hooks,
     diagnostics_accept_the_case,
@@ -441,7 +429,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
     scene_gives_its_reference, scene_data_available, sampled_points_inside_the_domain, periodic_forces_are_resisted,
-    super_stepping_reaches, step_integrals_on_the_trajectory, symmetric_pairs_without_viscous_stages,
+    super_stepping_reaches, step_integrals_on_the_trajectory,
 ]
 
 

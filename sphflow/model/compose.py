@@ -96,7 +96,6 @@ class ModelBase:
         """The right-hand side's terms, with each force's parameters."""
         return scheme_class(self.term_table)(
             **{t.slot: getattr(self, t.slot) for t in slot_terms(self.term_table)}, period=self.period,
-            pair_evaluation=self.case.discretization.pair_evaluation,
             wall_parameters=self.wall.plugin.parameters(self.wall.opts, self.domain) if self.wall else None,
             forces=tuple((f.plugin, f.plugin.parameters(f.opts, self.dim)) for f in self.forces))
 
