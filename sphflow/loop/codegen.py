@@ -50,6 +50,7 @@ class LoopSpec:
     support: float
     targets: tuple[tuple[str, str], ...]  # (scheme slot, target) of every term the loop imports (sphflow.model.terms)
     uses_d2w: bool = False
+    zero_beta: bool = False  # the viscous operator's beta is 0 for every pair: the loop drops beta * u_ij
     diffusion_gradient: bool = False  # the diffusion term needs the renormalised density gradient
     no_slip: bool = False  # fluid-wall pairs carry the viscous force (wall velocity extrapolated)
     period: tuple[float, ...] = ()  # per axis, 0 for a non-periodic axis; () for none
@@ -132,7 +133,7 @@ def source_for(spec: LoopSpec) -> str:
         imports += [f"{glob} = {alias}.{attr_name}" for glob, attr_name in names[slot].items()]
         stamps.append(_source_stamp(target))
     imports.append("# plugin sources: " + " ".join(s[:16] for s in stamps))
-    flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w, "BETA": not _zero_beta(spec),
+    flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w, "BETA": not spec.zero_beta,
              "DIFFUSION": spec.has("diffusion"), "GRADIENT": spec.diffusion_gradient,
              "WALLS": spec.has("wall"), "NO_SLIP": spec.no_slip, "PERIODIC": bool(spec.periodic_axes),
              "SPLIT": spec.splits,
@@ -150,16 +151,6 @@ def source_for(spec: LoopSpec) -> str:
 
 def _template(name: str) -> str:
     return files("sphflow.loop").joinpath(f"templates/{name}").read_text()
-
-
-def _zero_beta(spec: LoopSpec) -> bool:
-    """The viscous operator declares beta = 0 for every pair (``ViscousOperator.zero_beta``), so
-    the loop drops its beta * u_ij term (adding beta * u_ij = 0 changes no sum: bit-identical)."""
-    target = dict(spec.targets).get("viscous")
-    if target is None:
-        return False
-    module, attr = target.split(":")
-    return bool(getattr(getattr(importlib.import_module(module), attr), "zero_beta", False))
 
 
 def load(spec: LoopSpec) -> ModuleType:

@@ -89,6 +89,7 @@ class SchemeBase:
             support=self.kernel.plugin.support,
             targets=tuple((slot, c.target) for slot, c in chosen if c is not None),
             uses_d2w=bool(op and op.plugin.uses_d2w),
+            zero_beta=bool(op and op.plugin.zero_beta),
             diffusion_gradient=bool(dd and dd.plugin.needs_gradient),
             no_slip=bool(wall and wall.plugin.no_slip(wall.opts)),
             period=tuple(self.period) if any(p > 0 for p in self.period) else (),
