@@ -12,6 +12,9 @@ pairs within the cut-off again).
 
     python benchmarks/loop_ab.py --old /path/to/checkout cases/poiseuille.yaml --resolution 60
 
+``--keep-pairs`` adds this tree's right-hand side keeping its pairs for the viscous stages (what
+it does under a super-stepping integrator, ``RightHandSide.keep_pairs``) to the alternation.
+
 ``--reference`` adds ../shared/bench/reference_loop.py's ``rhs_list`` to the alternation, on its
 own jittered lattice of the same particle count with its list built once (so without the
 reference's list cost), and prints each loop's pairs per second over the reference's.
@@ -52,6 +55,7 @@ def main() -> None:
     ap.add_argument("--resolution", type=int, required=True)
     ap.add_argument("--calls", type=int, default=300, help="calls of each loop, alternating")
     ap.add_argument("--reference", action="store_true", help="also the reference loop, pairs per second over its")
+    ap.add_argument("--keep-pairs", action="store_true", help="also this tree's rhs keeping its pairs for the stages")
     args = ap.parse_args()
     case = load_case(args.case, parse_overrides([f"discretization.resolution={args.resolution}",
                                                  "output.diagnostics=[energy]"]))
@@ -68,12 +72,16 @@ def main() -> None:
     common = (P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion, r.grad, r.wprm, nf,
               nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all, r.npairs)
     split = () if r.split is None else (r.split.all,)
-    calls = {"old": lambda: old.rhs(*common, *split), "new": lambda: r.loop.rhs(*common, *split)}
+    r._fit_stage_arrays()
+    stages = (r._stage_j, r._stage_fr)
+    calls = {"old": lambda: old.rhs(*common, *split), "new": lambda: r.loop.rhs(*common, False, *stages, *split)}
+    if args.keep_pairs:
+        calls["new kept"] = lambda: r.loop.rhs(*common, True, *stages, *split)
     acc = {}
     for name, call in calls.items():
         call()
         acc[name] = r.acc_all.copy()
-    assert np.array_equal(acc["old"], acc["new"]), "the two loops give different accelerations"
+    assert all(np.array_equal(acc["old"], a) for a in acc.values()), "the loops give different accelerations"
     if hasattr(r.loop, "viscous_rhs"):  # this tree's viscous-only entry (a super-stepping integrator's stages)
         viscous = r.avisc_all.copy()
         calls["viscous"] = lambda: r.viscous(P.x, P.v, P.rho, P.m)  # its pairs found by the first call
@@ -99,6 +107,9 @@ def main() -> None:
     print(f"{args.case.stem}, resolution {args.resolution}: {nf} fluid, {P.n - nf} wall particles; "
           f"old {1e3 * lo['old']:.3f} / {1e3 * mid['old']:.3f} ms, new {1e3 * lo['new']:.3f} / {1e3 * mid['new']:.3f} ms "
           f"(min / median); new / old {lo['new'] / lo['old']:.3f} / {mid['new'] / mid['old']:.3f}")
+    if "new kept" in calls:
+        print(f"new keeping its pairs {1e3 * lo['new kept']:.3f} / {1e3 * mid['new kept']:.3f} ms (min / median); "
+              f"over new {lo['new kept'] / lo['new']:.3f} / {mid['new kept'] / mid['new']:.3f}")
     if "viscous" in calls:
         print(f"viscous only {1e3 * lo['viscous']:.3f} / {1e3 * mid['viscous']:.3f} ms (min / median); "
               f"over new {lo['viscous'] / lo['new']:.3f} / {mid['viscous'] / mid['new']:.3f}; the first of a V step "

@@ -514,11 +514,13 @@ class Integrator(Protocol):
     def permute(self, order: np.ndarray) -> None: ...
 
 
-def bind_viscous(integrator, viscous_part, dt_euler: float | None, viscous) -> None:
+def bind_viscous(integrator, viscous_part, dt_euler: float | None, viscous) -> bool:
     """``integrator.bind_viscous``, with the viscous-only evaluator ``viscous`` for one that
-    takes it (:class:`Integrator`), so one written for the two-argument form keeps working."""
+    takes it (:class:`Integrator`), so one written for the two-argument form keeps working;
+    whether it took it."""
     takes = "viscous" in inspect.signature(integrator.bind_viscous).parameters
     integrator.bind_viscous(viscous_part, dt_euler, **({"viscous": viscous} if takes else {}))
+    return takes
 
 
 # --------------------------------------------------------------------------------------------

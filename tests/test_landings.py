@@ -48,7 +48,8 @@ def test_the_walls_at_a_snapshot_off_the_frames_are_of_its_time():
     """The tank's snapshot at 0.03 s (frames every 0.1 s): the fluid's pressure is the equation of
     state of its density, the walls' density and pressure what the wall pass of a right-hand side
     gives at that state (up to the order of the neighbour sums, 1e-16 relative as measured; the
-    walls of the last RK4 stage, not of the state, are off by some 1e-6)."""
+    walls of the last RK4 stage, not of the state, are off by some 1e-6), from the state passes
+    alone: no right-hand side."""
     model = compose(load_case(ROOT / "cases" / "hydrostatic_tank.yaml", {
         "discretization.resolution": 10, "time.t_end": 0.06, "output.every": 0.1}))
     sim = Simulation(model)
@@ -56,7 +57,9 @@ def test_the_walls_at_a_snapshot_off_the_frames_are_of_its_time():
 
     def snapshot(ev):
         if 0.0 < ev.t < 0.06:
+            before = sim.rhs_fn.evaluations, sim.rhs_fn.gmax
             p = sim.pressure(ev)
+            assert (sim.rhs_fn.evaluations, sim.rhs_fn.gmax) == before
             fresh = right_hand_side(model, P.n, P.n_fluid)
             rho = P.rho.copy()
             fresh(ev.t, P.x.copy(), P.v.copy(), rho, P.m)

@@ -1,5 +1,7 @@
 """The viscous-only entry of the generated loop (issue 21): what kdk_rkl2's RKL2 stages evaluate
 instead of a whole right-hand side, and the viscous operators' compile-time beta = 0."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -96,3 +98,77 @@ def test_an_operator_declaring_zero_beta_has_its_term_dropped_at_compile_time(vi
     source = source_for(model.scheme().loop_spec(model.dim))
     assert source.count("def _particle_viscous(") == 1
     assert source.count("beta * ux0") == (0 if dropped else 2)
+
+
+def _count_calls(monkeypatch, module, name):
+    """Calls of ``module.name`` from now on, counted in the returned list's length."""
+    calls, real = [], getattr(module, name)
+    monkeypatch.setattr(module, name, lambda *args: (calls.append(1), real(*args))[1])
+    return calls
+
+
+@pytest.mark.parametrize("case, sets", CASES)
+def test_a_right_hand_side_keeping_its_pairs_spares_the_stages_the_pair_search(case, sets, monkeypatch):
+    """With ``keep_pairs`` the whole sum's first pass leaves the pairs where viscous_pairs would,
+    so the stages after it are bit for bit the whole sum's viscous part with viscous_pairs never
+    called; the pairs are those viscous_pairs finds, row for row."""
+    sim = Simulation(_model(case, sets))
+    P, r = sim.particles, sim.rhs_fn
+    fl, nf = P.fluid, r.n_fluid
+    r.keep_pairs = True
+    searched = _count_calls(monkeypatch, r.loop, "viscous_pairs")
+    rng = np.random.default_rng(5)
+    for moved in (False, True):
+        if moved:
+            P.x[fl] += rng.normal(0.0, 0.01 * sim.model.dx, P.x[fl].shape)
+        sim.rhs(0.0, P.x, P.v, P.rho)
+        whole = r.acc_viscous.copy()
+        alone = sim.viscous(0.0, P.x[fl], P.v[fl], P.rho[fl])
+        assert np.abs(alone).max() > 0.0
+        assert np.array_equal(alone, whole)
+        P.v[fl] += rng.normal(0.0, 0.1, P.v[fl].shape)
+        alone = sim.viscous(0.0, P.x[fl], P.v[fl], P.rho[fl]).copy()
+        sim.rhs(0.0, P.x, P.v, P.rho)
+        assert np.array_equal(alone, r.acc_viscous)
+    assert searched == []
+    nb = r.neighbours
+    count, pair_j, pair_fr = np.zeros(nf, np.int64), np.zeros(len(nb.nbr), np.int64), np.zeros(len(nb.nbr))
+    r.loop.viscous_pairs(P.x, r.phys.h, nf, nb.offsets, nb.nbr, count, pair_j, pair_fr)
+    assert np.array_equal(count, r.npairs[:nf])
+    for i in range(nf):
+        row = slice(nb.offsets[i], nb.offsets[i] + count[i])
+        assert np.array_equal(pair_j[row], r._stage_j[row]) and np.array_equal(pair_fr[row], r._stage_fr[row])
+
+
+def test_under_kdk_rkl2_no_stage_searches_the_pairs_again(monkeypatch):
+    """A run keeps the pairs (the integrator takes the viscous-only evaluator) and its stages
+    never call viscous_pairs; a run with whole-right-hand-side stages does not keep them."""
+    sim = Simulation(_model("cases/stretch_rkl2.yaml", ["discretization.resolution=12", "time.t_end=0.02"]))
+    assert sim.rhs_fn.keep_pairs
+    searched = _count_calls(monkeypatch, sim.rhs_fn.loop, "viscous_pairs")
+    sim.run(lambda frame, index: None)
+    assert sim.rhs_fn.viscous_evaluations > 0 and searched == []
+    assert not Simulation(_model("cases/stretch.yaml", ["discretization.resolution=12"])).rhs_fn.keep_pairs
+
+
+def test_the_stages_without_no_slip_walls_leave_the_pressure_alone():
+    """The viscous stages recompute the fluid's pressure only where no-slip walls need it for
+    their state (cavity); elsewhere (the free-surface stretch) only the volumes."""
+    for case, sets, recomputed in ((*CASES[0], True), (*CASES[1], False)):
+        sim = Simulation(_model(case, sets))
+        P, r = sim.particles, sim.rhs_fn
+        sim.rhs(0.0, P.x, P.v, P.rho)
+        p, vol = r.p.copy(), r.vol.copy()
+        r.p[:], r.vol[:] = np.nan, np.nan
+        sim.viscous(0.0, P.x[P.fluid], P.v[P.fluid], P.rho[P.fluid])
+        assert np.array_equal(r.vol[P.fluid], vol[P.fluid])
+        assert np.array_equal(r.p[P.fluid], p[P.fluid]) if recomputed else np.isnan(r.p[P.fluid]).all()
+
+
+def test_the_loop_reads_zero_beta_from_the_spec_the_scheme_sets():
+    """The scheme sets LoopSpec.zero_beta from its resolved operator; codegen reads the flag
+    (a spec saying otherwise keeps the beta term)."""
+    model = _model("cases/stretch.yaml", ["physics.viscous=monaghan_gingold"])
+    spec = model.scheme().loop_spec(model.dim)
+    assert spec.zero_beta
+    assert source_for(dataclasses.replace(spec, zero_beta=False)).count("beta * ux0") == 2

@@ -78,18 +78,19 @@ class RightHandSide:
         self.npairs = np.zeros(n, np.int64)
         self.evaluations = 0  # passes of the pair loop: whole right-hand sides and viscous ones
         self.viscous_evaluations = 0  # of which viscous only (:meth:`viscous`)
-        # viscous(): the pairs within the cut-off at the last right-hand side's positions (count per
-        # row, j and fr from the row's offset in the neighbour list), found by its first call
-        self._stage_count = np.zeros(self.n_fluid, np.int64)
-        self._stage_j, self._stage_fr = np.zeros(0, np.int32), np.zeros(0)
+        # viscous(): the pairs within the cut-off at the last right-hand side's positions (npairs per
+        # row, j and fr from the row's offset in the neighbour list), kept by it or found by the first call
+        self._stage_j, self._stage_fr = np.zeros(0, np.int64), np.zeros(0)
         self._stage_pairs_current = False
+        self.keep_pairs = False  # each right-hand side keeps its pairs for viscous() (a super-stepping integrator's)
         self.gmax = 0.0
 
     def __call__(self, t: float, x, v, rho, m):
         """(dv/dt, drho/dt) of the fluid at a state of all particles; overwritten by the next call."""
         ph, nb, nf = self.phys, self.neighbours, self.n_fluid
-        nb.update(x)
-        self._stage_pairs_current = False  # the positions may have moved
+        self._update_list(x)
+        if self.keep_pairs:
+            self._fit_stage_arrays()
         if self.forces:
             self.g[:] = 0.0
             for force, prm in self.forces:
@@ -98,7 +99,8 @@ class RightHandSide:
         split = () if self.split is None else (self.split.all,)
         self.loop.rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
                       self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all, self.avisc_all,
-                      self.npairs, *split)
+                      self.npairs, self.keep_pairs, self._stage_j, self._stage_fr, *split)
+        self._stage_pairs_current = self.keep_pairs  # else the positions may have moved
         if self.forces:
             self.acc += self.g[:nf]
         self.evaluations += 1
@@ -115,23 +117,48 @@ class RightHandSide:
         right-hand side's values. Counts as one evaluation, and as one viscous evaluation."""
         nb, nf = self.neighbours, self.n_fluid
         if not self._stage_pairs_current:
-            if len(self._stage_j) < len(nb.nbr):  # as large as the neighbour list, grown with it
-                self._stage_j, self._stage_fr = np.empty(len(nb.nbr), nb.nbr.dtype), np.empty(len(nb.nbr))
-            self.loop.viscous_pairs(x, self.phys.h, nf, nb.offsets, nb.nbr, self._stage_count, self._stage_j,
+            self._fit_stage_arrays()
+            self.loop.viscous_pairs(x, self.phys.h, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j,
                                     self._stage_fr)
             self._stage_pairs_current = True
         self.loop.viscous_rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.vprm,
-                              self.wprm, nf, nb.offsets, nb.nbr, self._stage_count, self._stage_j, self._stage_fr,
+                              self.wprm, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j, self._stage_fr,
                               self.avisc_all)
         self.evaluations += 1
         self.viscous_evaluations += 1
         return self.acc_viscous
 
+    def _update_list(self, x) -> None:
+        """The neighbour list at x; the pairs kept for viscous() are stale if it was rebuilt."""
+        builds = self.neighbours.builds
+        self.neighbours.update(x)
+        if self.neighbours.builds != builds:
+            self._stage_pairs_current = False
+
+    def _fit_stage_arrays(self) -> None:
+        """The viscous stages' pair arrays as large as the neighbour list, grown with it."""
+        size = len(self.neighbours.nbr)
+        if len(self._stage_j) < size:
+            self._stage_j, self._stage_fr = np.empty(size, np.int64), np.empty(size)
+
+    def state(self, x, v, rho, m) -> None:
+        """The fluid's pressure and volume, and the walls' pressure, density, volume and viscous
+        velocity, at (x, v, rho) as a right-hand side would fill them first (into ``p``, ``vol``,
+        ``vv`` and the walls' rows of ``rho``), on the neighbour list (updated as a right-hand side
+        updates it) and the body forces ``g`` of the last one (at the fixed walls, of its time),
+        without its pair sum: a snapshot's."""
+        nb, nf = self.neighbours, self.n_fluid
+        self.loop.fluid_state(rho, m, self.p, self.vol, self.eprm, nf)
+        if x.shape[0] > nf:
+            self._update_list(x)
+            self.loop.wall_state(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.wprm,
+                                 nf, nb.offsets, nb.nbr)
+
     def velocity_gradient(self, x, v, rho, m) -> np.ndarray:
         """Renormalised SPH velocity gradient of the fluid (n_fluid, dim, dim), du_a/dx_b."""
         out = np.zeros((self.n_fluid, self.phys.dim, self.phys.dim))
         nb = self.neighbours
-        nb.update(x)
+        self._update_list(x)
         self.loop.velocity_gradient(x, v, rho, m, self.phys.h, self.n_fluid, nb.offsets, nb.nbr, out)
         return out
 

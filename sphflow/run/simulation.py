@@ -92,7 +92,9 @@ class Simulation:
         log.info("the scene's reference and the start energies")
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
         if getattr(self.integrator, "lifts_viscous_limit", False):
-            bind_viscous(self.integrator, lambda: self.rhs_fn.acc_viscous, model.viscous_step(), self.viscous)
+            # its stages call viscous() after right-hand sides: each keeps its pairs for them
+            self.rhs_fn.keep_pairs = bind_viscous(self.integrator, lambda: self.rhs_fn.acc_viscous,
+                                                  model.viscous_step(), self.viscous)
         self.shifter = Shifter(self.rhs_fn, model.shifting, model.dx) if model.shifting is not None else None
         self.shifted = 0.0  # E_k + E_el + E_pot the shifts changed since the run (or its resumption) began
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
@@ -106,7 +108,6 @@ class Simulation:
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
         wanted = any(getattr(d.plugin, "step_integrals", False) for d in model.diagnostics)
         self.integrals = RateIntegrals(len(BUDGET_TERMS), len(SHIFTING_TERMS)) if wanted else None
-        self._eos_pressure = np.vectorize(model.eos.plugin.pressure, otypes=[float], excluded={1})
         self.start_energy = self._energies_now()  # of the built state: a resumed run has the same
         self._should_stop = should_stop
 
@@ -186,18 +187,13 @@ class Simulation:
         )
 
     def pressure(self, ev: Event) -> np.ndarray:
-        """Per particle at landing ``ev``: the fluid's the equation of state of its density (no
-        right-hand side); the walls' (and their density) from the wall pass of a right-hand side,
-        the landing's if it took a frame, else one evaluated here on the neighbour list in use,
-        which leaves the next step's body-force limit as it was."""
+        """Per particle at landing ``ev``: the fluid's the equation of state of its density, the
+        walls' (and their density) from the wall pass, as a right-hand side fills them first: the
+        landing's if it took a frame, else those passes alone here (no pair sum)."""
         P, r = self.particles, self.rhs_fn
-        if P.n > P.n_fluid and ev.frame is None:
-            gmax = r.gmax
-            r(ev.t, P.x, P.v, P.rho, P.m)
-            r.gmax = gmax
-        p = r.p.copy()
-        p[P.fluid] = self._eos_pressure(P.rho[P.fluid], r.eprm)
-        return p
+        if ev.frame is None:
+            r.state(P.x, P.v, P.rho, P.m)
+        return r.p.copy()
 
     def dt_limits(self) -> dict[str, float]:
         v = self.particles.v[self.particles.fluid]
