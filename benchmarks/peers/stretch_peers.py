@@ -1,12 +1,13 @@
 """sphflow against PySPH 1.0b2 on the stretching square: time to the same answer, side by side.
 
-For each L/dx and thread count, runs alternate between sphflow (RK4, kick-drift-kick: real
-`sphflow run cases/stretch.yaml` processes, output, health checks and checkpoints included) and
-PySPH (EPEC, RK4: `pysph_stretch.py` in PySPH's own virtual environment, made by `pysph_env.py`
-on first use, starting from the same particles). Each run records the CPU time other processes
+For each L/dx and thread count, runs alternate between sphflow (RK4, kick-drift-kick, and kdk_rkl2
+at cfl 1 as cases/stretch_rkl2.yaml steps: real `sphflow run cases/stretch.yaml` processes, output,
+health checks and checkpoints included) and PySPH (EPEC, RK4: `pysph_stretch.py` in PySPH's own
+virtual environment, made by `pysph_env.py` on first use, starting from the same particles);
+`--runners` picks some of them (PySPH's RK4 costs twice its EPEC for the same answer). Each run records the CPU time other processes
 used meanwhile (/proc/stat busy time minus the run's own CPU time); a run during which others
-used more than --max-other-load cores is discarded and reported as such. A first round at the
-smallest size warms both codes' compile caches and is not counted.
+used more than --max-other-load cores is discarded and reported as such. A first round at
+--warmup-resolution warms both codes' compile caches and is not counted.
 
 Printed (markdown) and written to OUT/peers.csv: per code and integrator, steps, right-hand sides,
 process wall seconds (what a user waits: start-up included), loop seconds (sphflow's
@@ -15,6 +16,8 @@ gap to the independent continuum reference (as the `reference` diagnostic define
 difference from sphflow RK4's E_k(1) (matched accuracy: within 0.1%?).
 
     python benchmarks/peers/stretch_peers.py --resolutions 40 80 160 --threads 1 2 --repeats 2
+    python benchmarks/peers/stretch_peers.py --resolutions 160 --threads 2 --repeats 1 \
+        --runners sphflow:rk4 sphflow:kick_drift_kick sphflow:kdk_rkl2 PySPH:epec
 """
 from __future__ import annotations
 
@@ -38,6 +41,10 @@ from pysph_env import ensure_pysph
 HERE = Path(__file__).resolve().parent
 CASE = HERE.parents[1] / "cases" / "stretch.yaml"
 SPHFLOW = Path(sys.executable).with_name("sphflow")
+# sphflow's integrators as the benchmark runs them: the case's settings beyond time.integrator
+SPHFLOW_SETTINGS = {"rk4": {}, "kick_drift_kick": {}, "kdk_rkl2": {"time.cfl": 1.0}}
+RUNNERS = [("sphflow", "rk4"), ("PySPH", "epec"), ("sphflow", "kick_drift_kick"), ("PySPH", "rk4"),
+           ("sphflow", "kdk_rkl2")]
 
 
 @dataclass
@@ -107,8 +114,9 @@ def continuum_ratio(sim) -> float:
 def run_sphflow(resolution: int, threads: int, integrator: str, folder: Path) -> Result:
     out = Path(tempfile.mkdtemp(dir=folder))
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
-    _, wall, load = timed([str(SPHFLOW), "run", str(CASE), "--set", f"discretization.resolution={resolution}",
-                           "--set", f"time.integrator={integrator}", "--out", str(out)], env)
+    settings = {"discretization.resolution": resolution, "time.integrator": integrator, **SPHFLOW_SETTINGS[integrator]}
+    sets = [arg for key, value in settings.items() for arg in ("--set", f"{key}={value}")]
+    _, wall, load = timed([str(SPHFLOW), "run", str(CASE), *sets, "--out", str(out)], env)
     with xr.open_dataset(out / "stretch.nc") as ds:
         ek = ds.kinetic_energy.values
         return Result(resolution, threads, "sphflow", integrator, int(ds.attrs["steps"]),
@@ -147,11 +155,20 @@ def table(results: list[Result], continuum: dict[int, float]) -> str:
     return "\n".join(rows)
 
 
+def _runner(text: str) -> tuple[str, str]:
+    if text.count(":") != 1 or tuple(text.split(":")) not in RUNNERS:
+        raise argparse.ArgumentTypeError(f"{text!r}: not one of {', '.join(':'.join(r) for r in RUNNERS)}")
+    return tuple(text.split(":"))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--resolutions", type=int, nargs="+", default=[40, 80, 160])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--runners", type=_runner, nargs="+", default=RUNNERS, metavar="CODE:INTEGRATOR",
+                    help="which to run, e.g. sphflow:kdk_rkl2 PySPH:epec (default: all five)")
+    ap.add_argument("--warmup-resolution", type=int, default=20, help="L/dx of the uncounted warm-up round")
     ap.add_argument("--max-other-load", type=float, default=0.1, help="cores others may use during a kept run")
     ap.add_argument("--pysph-venv", type=Path, default=Path.home() / ".cache" / "sphflow" / "peers" / "pysph-venv")
     ap.add_argument("--out", type=Path, default=Path("results/peers"))
@@ -159,18 +176,17 @@ def main(argv=None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     python = ensure_pysph(args.pysph_venv)
     work = Path(tempfile.mkdtemp(dir=args.out))
-    states = {res: initial_state(res, work) for res in args.resolutions}
+    states = {res: initial_state(res, work) for res in {*args.resolutions, args.warmup_resolution}}
     continuum = {res: ratio for res, (_, ratio) in states.items()}
-    runners = [("sphflow", "rk4"), ("PySPH", "epec"), ("sphflow", "kick_drift_kick"), ("PySPH", "rk4")]
+    runners = args.runners
 
     def once(res, threads, code, integ):
         if code == "sphflow":
             return run_sphflow(res, threads, integ, work)
         return run_pysph(python, states[res][0], res, threads, integ, work)
 
-    smallest = min(args.resolutions)
     for code, integ in runners:  # warm-up: compile caches of both codes, not counted
-        once(smallest, 1, code, integ)
+        once(args.warmup_resolution, 1, code, integ)
     results = []
     for repeat in range(args.repeats):
         for res in args.resolutions:
