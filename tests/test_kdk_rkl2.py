@@ -1,5 +1,5 @@
-"""kdk_rkl2: the RKL2 recursion against its stability polynomial, the stage count, dt control
-and the refusal of a stage cap that cannot reach the step."""
+"""kdk_rkl2: the RKL2 recursion against its stability polynomial, the stage count, dt control,
+the refusal of a stage cap that cannot reach the step, and walls."""
 import numpy as np
 import pytest
 import xarray as xr
@@ -110,3 +110,27 @@ def test_stretching_square_far_beyond_the_viscous_limit_matches_rk4(tmp_path):
             evaluations[integrator] = int(ds.attrs["rhs_evaluations"])
     assert np.abs(energies["kdk_rkl2"] - energies["rk4"]).max() <= 1e-3
     assert evaluations["kdk_rkl2"] <= 0.5 * evaluations["rk4"]
+
+
+def test_couette_start_up_between_walls_of_their_own_velocity_matches_kick_drift_kick(tmp_path):
+    """kdk_rkl2 at walls whose viscous pairs see the walls' own velocity (dummy_wall slip:
+    wall_velocity; its stages recompute the walls' density and volume, tests/test_viscous_only.py):
+    the Couette start-up at L/dx = 15 (the acoustic step 6.3 times the viscous limit 0.125 h^2/nu) to
+    t = 0.3 s, where the profile is still developing. Its error against the exact start-up series is
+    kick_drift_kick's to the 1e-3 the scheme keeps (measured at L/dx = 20 on 2026-12-21:
+    0.12202 / 0.12186 at t = 0.05 s, 0.026273 / 0.026273 at 1 s, with 2,822 right-hand sides
+    against 5,022; at L/dx = 15, 3.0e-4 at most, at t = 0.05 s, and 572 against 854), with fewer
+    right-hand sides."""
+    sets = ["discretization.resolution=15", "time.t_end=0.3", "physics.boundaries.0.slip=wall_velocity",
+            "output.diagnostics=[velocity_error]"]
+    errors, evaluations = {}, {}
+    for integrator in ("kick_drift_kick", "kdk_rkl2"):
+        res = sphflow("run", "cases/couette.yaml", "--out", tmp_path / integrator,
+                      *[a for s in sets + [f"time.integrator={integrator}"] for a in ("--set", s)])
+        assert res.returncode == 0, res.stderr
+        with xr.open_dataset(res.stdout.strip().splitlines()[-1]) as ds:
+            assert ds.attrs["status"] == "completed"
+            errors[integrator] = ds.velocity_error_l2.values[1:]  # relative to a profile that is 0 at t = 0
+            evaluations[integrator] = int(ds.attrs["rhs_evaluations"])
+    assert np.abs(errors["kdk_rkl2"] - errors["kick_drift_kick"]).max() <= 1e-3
+    assert evaluations["kdk_rkl2"] < evaluations["kick_drift_kick"]

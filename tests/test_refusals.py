@@ -65,9 +65,6 @@ REFUSALS = [
      ("discretization.resolution=160", "time.integrator={name: kdk_rkl2, max_stages: 3}"), "raise max_stages to at least 4"),
     ("step integrals with a super-stepping integrator", CAVITY, SMALL + ("time.integrator=kdk_rkl2",),
      "evaluates some off the trajectory"),
-    ("super-stepping at walls of their own velocity", CAVITY,
-     SMALL + ("time.integrator=kdk_rkl2", "physics.boundaries.0.slip=wall_velocity"),
-     "do not recompute the state of walls"),
     # the tank: 2 m by 1 m of water, dx = 0.05 m at resolution 20 (the floor's first layer 0.025 m below it)
     ("pressure probe outside the domain NEW", TANK, (PROBE.format("[[1.0, 3.0]]"),) + SMALL, "outside the domain"),
     ("pressure probe inside a wall NEW", TANK, (PROBE.format("[[1.01, -0.03]]"),) + SMALL, "inside a wall"),

@@ -14,8 +14,11 @@ from sphflow.run.simulation import Simulation
 from sphflow.testing.integrators import DIM, N, Oscillators
 from sphflow_std.integrators.kdk_rkl2 import KdkRkl2, stages_for
 
-CASES = [  # no-slip walls (their velocity enters the viscous pairs); a free surface with beta != 0
+CASES = [  # no-slip walls: the extrapolated velocity, and the walls' own (whose density and volume, from
+    # the fluid's pressure, enter the viscous pairs); a free surface with beta != 0
     ("cases/cavity.yaml", ["discretization.resolution=12", "output.diagnostics=[energy]"]),
+    ("cases/cavity.yaml", ["discretization.resolution=12", "output.diagnostics=[energy]",
+                           "physics.boundaries.0.slip=wall_velocity"]),
     ("cases/stretch.yaml", ["discretization.resolution=12", "physics.viscous=morris"]),
 ]
 
@@ -153,8 +156,9 @@ def test_under_kdk_rkl2_no_stage_searches_the_pairs_again(monkeypatch):
 
 def test_the_stages_without_no_slip_walls_leave_the_pressure_alone():
     """The viscous stages recompute the fluid's pressure only where no-slip walls need it for
-    their state (cavity); elsewhere (the free-surface stretch) only the volumes."""
-    for case, sets, recomputed in ((*CASES[0], True), (*CASES[1], False)):
+    their state (the cavities); elsewhere (the free-surface stretch) only the volumes."""
+    for case, sets in CASES:
+        recomputed = "cavity" in case
         sim = Simulation(_model(case, sets))
         P, r = sim.particles, sim.rhs_fn
         sim.rhs(0.0, P.x, P.v, P.rho)

@@ -398,19 +398,6 @@ def periodic_forces_are_resisted(model: Model, start: Start) -> None:
                          f"no-slip wall resists it: the fluid would accelerate forever")
 
 
-def super_stepping_at_walls(model: Model, start: Start) -> None:
-    """A super-stepping integrator's viscous stages (RightHandSide.viscous) recompute the walls'
-    state only for the extrapolated no-slip velocity; walls whose viscous pairs see their own
-    velocity would take the last right-hand side's wall density and volume into the stages, not
-    what a whole right-hand side would give there."""
-    wall = model.wall
-    if (getattr(model.integrator.plugin, "lifts_viscous_limit", False) and model.viscous is not None
-            and wall is not None and wall.plugin.viscous_velocity(wall.opts) == "wall"):
-        raise refuse(model.case, "time.integrator",
-                     f"'{model.integrator.name}' super-steps the viscous term, and its viscous stages do not "
-                     f"recompute the state of walls whose viscous pairs see the walls' own velocity "
-                     f"('{wall.name}' with these options): use kick_drift_kick")
-
 def super_stepping_reaches(model: Model, start: Start) -> None:
     """An integrator that super-steps the viscous term can take the largest step of the case with
     its options (dt only falls below it as speeds and forces grow)."""
@@ -443,7 +430,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, forces_fit_the_scene,
     walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
     scene_gives_its_reference, scene_data_available, sampled_points_inside_the_domain, periodic_forces_are_resisted,
-    super_stepping_reaches, super_stepping_at_walls, step_integrals_on_the_trajectory,
+    super_stepping_reaches, step_integrals_on_the_trajectory,
 ]
 
 
