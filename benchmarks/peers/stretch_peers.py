@@ -7,7 +7,7 @@ virtual environment, made by `pysph_env.py` on first use, starting from the same
 `--runners` picks some of them (PySPH's RK4 costs twice its EPEC for the same answer). Each run records the CPU time other processes
 used meanwhile (/proc/stat busy time minus the run's own CPU time); a run during which others
 used more than --max-other-load cores is discarded and reported as such. A first round at
---warmup-resolution warms both codes' compile caches and is not counted.
+--warmup-resolution on each thread count warms both codes' compile caches and is not counted.
 
 Printed (markdown) and written to OUT/peers.csv: per code and integrator, steps, right-hand sides,
 process wall seconds (what a user waits: start-up included), loop seconds (sphflow's
@@ -185,8 +185,9 @@ def main(argv=None) -> int:
             return run_sphflow(res, threads, integ, work)
         return run_pysph(python, states[res][0], res, threads, integ, work)
 
-    for code, integ in runners:  # warm-up: compile caches of both codes, not counted
-        once(args.warmup_resolution, 1, code, integ)
+    for threads in args.threads:  # warm-up, not counted: both codes' compile caches (PySPH's OpenMP build too)
+        for code, integ in runners:
+            once(args.warmup_resolution, threads, code, integ)
     results = []
     for repeat in range(args.repeats):
         for res in args.resolutions:
