@@ -395,7 +395,7 @@ def periodic_forces_are_resisted(model: Model, start: Start) -> None:
         if wall is None or wall.plugin.viscous_velocity(wall.opts) is None:
             raise refuse(model.case, "physics.forces",
                          f"the body force has a mean {mean:.3g} m/s^2 along the periodic axis {'xyz'[axis]} and no "
-                         f"no-slip wall resists it: the fluid would accelerate forever")
+                         f"wall's viscous force resists it: the fluid would accelerate forever")
 
 
 def super_stepping_reaches(model: Model, start: Start) -> None:

@@ -226,8 +226,7 @@ def _wall_checks(label, handler: Boundary, chosen: Chosen, kernel, eos, viscous,
         Check(label, "boundary", "wall: momentum exchange", 2, verdict(f_ok),
               f"F_wall / (M g) at t = 0: y {f0y:.5f} (bound |F_y/Mg - 1| <= dx/4H = {dx / (4 * H):g}), x {f0x:.1e} "
               f"(bound {ROUNDOFF:g}); mean over the run y {r['f_mean'][1]:.5f}", abs(f0y - 1.0)),
-        _couette(label, chosen, kernel, eos, viscous, nu),
-        _wall_drag(label, chosen, kernel, eos, viscous, nu),
+        *_couette_checks(label, chosen, kernel, eos, viscous, nu),
     ]
 
 
@@ -253,31 +252,38 @@ def _couette_flow(chosen: Chosen, kernel, eos, viscous, nu):
     return rhs, v[:nf, 0], fluid[:, 1], nu * shear / dx
 
 
-def _couette(label, chosen: Chosen, kernel, eos, viscous, nu) -> Check:
-    """Steady Couette flow: at walls that impose no slip every viscous acceleration vanishes."""
-    name = "wall: no-slip (Couette)"
+def _couette_checks(label, chosen: Chosen, kernel, eos, viscous, nu) -> list[Check]:
+    """Both Couette checks, on one right-hand side of the flow where a wall carries viscous force."""
+    names = ("wall: no-slip (Couette)", "wall: viscous drag (Couette)")
     if viscous is None:
-        return Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)")
-    if chosen.plugin.viscous_velocity(chosen.opts) != "extrapolated":
-        return Check(label, "boundary", name, 2, "skip", "the walls impose no slip only with the extrapolated "
-                                                          "velocity (free slip, or their own velocity)")
-    rhs, _, _, scale = _couette_flow(chosen, kernel, eos, viscous, nu)
+        return [Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)") for name in names]
+    mode = chosen.plugin.viscous_velocity(chosen.opts)
+    if mode is None:
+        return [Check(label, "boundary", name, 2, "skip", "free slip: the walls carry no viscous force")
+                for name in names]
+    flow = _couette_flow(chosen, kernel, eos, viscous, nu)
+    if mode != "extrapolated":
+        no_slip = Check(label, "boundary", names[0], 2, "skip", "the walls impose no slip only with the extrapolated "
+                                                               "velocity (here their own velocity)")
+    else:
+        no_slip = _no_slip(label, names[0], flow)
+    return [no_slip, _wall_drag(label, names[1], flow)]
+
+
+def _no_slip(label, name, flow) -> Check:
+    """Steady Couette flow: at walls that impose no slip every viscous acceleration vanishes."""
+    rhs, _, _, scale = flow
     worst = float(np.abs(rhs.acc_viscous).max() / scale)
     return Check(label, "boundary", name, 2, verdict(worst <= 0.25),
                  f"max |a_visc| = {worst:.3g} nu S / dx in steady Couette flow, H/dx = {ROWS} (bound 1/4: a wall "
                  f"that imposed no slip would leave the first row about 1 nu S / dx)", worst)
 
 
-def _wall_drag(label, chosen: Chosen, kernel, eos, viscous, nu) -> Check:
-    """Couette flow again: a wall that carries viscous force drags each fluid particle it acts
-    on towards its own velocity (the fluid-wall viscous part, ``acc_wall_viscous``, has the sign
-    of u_wall - u along the flow), and acts on some."""
-    name = "wall: viscous drag (Couette)"
-    if viscous is None:
-        return Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)")
-    if chosen.plugin.viscous_velocity(chosen.opts) is None:
-        return Check(label, "boundary", name, 2, "skip", "free slip: the walls carry no viscous force")
-    rhs, u, y, scale = _couette_flow(chosen, kernel, eos, viscous, nu)
+def _wall_drag(label, name, flow) -> Check:
+    """A wall that carries viscous force drags each fluid particle it acts on towards its own
+    velocity (the fluid-wall viscous part, ``acc_wall_viscous``, has the sign of u_wall - u along
+    the flow), and acts on some."""
+    rhs, u, y, scale = flow
     u_wall = np.where(y < 0.5 * H, 0.0, SHEAR * H)  # the nearer wall's velocity
     a = rhs.split.acc_wall_viscous[:, 0] / scale
     against = float(np.max(-a * np.sign(u_wall - u), initial=0.0))  # the largest push away from it
