@@ -15,7 +15,7 @@ tree), so a redesign is measured against the old code on the same machine in the
     python benchmarks/run_throughput.py                                # this tree, L/dx = 40 and 80
     python benchmarks/run_throughput.py --tree /path/to/old/checkout   # this tree against that one
     python benchmarks/run_throughput.py --resolution 316 --t-end 0.02 --every 0.01 --reference
-    python benchmarks/run_throughput.py --variant discretization.pair_evaluation=symmetric   # an option against the default
+    python benchmarks/run_throughput.py --variant physics.viscous=morris   # an option against the default
 
 ``--set KEY=VALUE`` changes every run's case (a YAML value, as ``sphflow run --set``); ``--variant
 KEY=VALUE`` adds this tree with that change as one more row, alternated with the others.

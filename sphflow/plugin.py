@@ -351,6 +351,10 @@ class Boundary:
     reference: str = ""
     conformance: tuple[dict, ...] = ()  # option sets sphflow.testing checks, besides the defaults if they are valid
 
+    def __post_init__(self):
+        if self.wall_viscosity is not None and self.no_slip is not None:
+            raise ValueError(f"boundary '{self.name}': give wall_viscosity or the older no_slip, not both")
+
     def viscous_velocity(self, opts) -> str | None:
         """The velocity the fluid-wall viscous pairs see with these options: ``"extrapolated"``,
         ``"wall"`` or None (no fluid-wall viscous force), from ``wall_viscosity`` or ``no_slip``."""

@@ -104,6 +104,23 @@ def test_a_loop_that_drops_the_wall_velocity_pairs_fails_the_drag_check(monkeypa
     assert drag.status == "fail" and "must be > 0" in drag.detail
 
 
+def test_a_wall_viscosity_of_the_wrong_sign_fails_the_drag_check(monkeypatch):
+    """The drag check's other half: a wall part pushing the fluid away from the wall's velocity."""
+    from sphflow.testing import boundaries
+
+    real = boundaries._couette_flow
+
+    def reversed_wall_viscosity(*args):
+        rhs, u, y, scale = real(*args)
+        rhs.split.acc_wall_viscous[:] *= -1.0
+        return rhs, u, y, scale
+
+    monkeypatch.setattr(boundaries, "_couette_flow", reversed_wall_viscosity)
+    checks = testing.boundary_checks("dummy_wall", options={"slip": "wall_velocity"}, viscous="artificial")
+    drag = next(c for c in checks if c.name == "wall: viscous drag (Couette)")
+    assert drag.status == "fail" and drag.value > 0.0
+
+
 def test_a_handler_written_before_wall_viscosity_keeps_its_no_slip():
     from sphflow.plugin import Boundary
 
@@ -112,6 +129,8 @@ def test_a_handler_written_before_wall_viscosity_keeps_its_no_slip():
     assert Boundary(name="none", role="wall").viscous_velocity(None) is None
     with pytest.raises(ValueError, match="wall_viscosity gave 'ghost'"):
         Boundary(name="typo", role="wall", wall_viscosity=lambda opts: "ghost").viscous_velocity(None)
+    with pytest.raises(ValueError, match="not both"):  # one would be ignored
+        Boundary(name="both", role="wall", wall_viscosity=lambda opts: "wall", no_slip=lambda opts: True)
 
 
 @pytest.mark.slow

@@ -113,14 +113,15 @@ def test_stretching_square_far_beyond_the_viscous_limit_matches_rk4(tmp_path):
 
 
 def test_couette_start_up_between_walls_of_their_own_velocity_matches_kick_drift_kick(tmp_path):
-    """kdk_rkl2 at walls whose viscous pairs see the walls' own velocity (dummy_wall slip:
-    wall_velocity; its stages recompute the walls' density and volume, tests/test_viscous_only.py):
-    the Couette start-up at L/dx = 15 (the acoustic step 6.3 times the viscous limit 0.125 h^2/nu) to
-    t = 0.3 s, where the profile is still developing. Its error against the exact start-up series is
-    kick_drift_kick's to the 1e-3 the scheme keeps (measured at L/dx = 20 on 2026-12-21:
-    0.12202 / 0.12186 at t = 0.05 s, 0.026273 / 0.026273 at 1 s, with 2,822 right-hand sides
-    against 5,022; at L/dx = 15, 3.0e-4 at most, at t = 0.05 s, and 572 against 854), with fewer
-    right-hand sides."""
+    """kdk_rkl2 runs, and is accurate, at walls whose viscous pairs see the walls' own velocity
+    (dummy_wall slip: wall_velocity; refused until its stages recomputed those walls' density
+    and volume, which tests/test_viscous_only.py checks bit for bit): the Couette start-up at
+    L/dx = 15 (the acoustic step 6.3 times the viscous limit 0.125 h^2/nu) to t = 0.3 s, where the
+    profile is still developing. Its error against the exact start-up series is kick_drift_kick's
+    to 1e-3, the accuracy docs/numerics.md requires of the split (measured on 2026-12-21: 3.0e-4
+    at most, at t = 0.05 s, with 572 right-hand sides against 854; at L/dx = 20 to 1 s, 0.12202 /
+    0.12186 at t = 0.05 s, 0.026273 / 0.026273 at 1 s, 2,822 right-hand sides against 5,022),
+    with fewer right-hand sides."""
     sets = ["discretization.resolution=15", "time.t_end=0.3", "physics.boundaries.0.slip=wall_velocity",
             "output.diagnostics=[velocity_error]"]
     errors, evaluations = {}, {}

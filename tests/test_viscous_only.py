@@ -14,11 +14,16 @@ from sphflow.run.simulation import Simulation
 from sphflow.testing.integrators import DIM, N, Oscillators
 from sphflow_std.integrators.kdk_rkl2 import KdkRkl2, stages_for
 
-CASES = [  # no-slip walls: the extrapolated velocity, and the walls' own (whose density and volume, from
-    # the fluid's pressure, enter the viscous pairs); a free surface with beta != 0
+CASES = [  # walls in the viscous pairs with the extrapolated velocity and with their own (their density
+    # and volume, from the fluid's pressure, enter the pairs), the latter across a periodic axis too;
+    # free-slip walls (no fluid-wall viscous pairs); a free surface with beta != 0
     ("cases/cavity.yaml", ["discretization.resolution=12", "output.diagnostics=[energy]"]),
     ("cases/cavity.yaml", ["discretization.resolution=12", "output.diagnostics=[energy]",
                            "physics.boundaries.0.slip=wall_velocity"]),
+    ("cases/cavity.yaml", ["discretization.resolution=12", "output.diagnostics=[energy]",
+                           "physics.boundaries.0.slip=free_slip"]),
+    ("cases/poiseuille.yaml", ["discretization.resolution=15", "output.diagnostics=[energy]",
+                               "physics.boundaries.0.slip=wall_velocity"]),
     ("cases/stretch.yaml", ["discretization.resolution=12", "physics.viscous=morris"]),
 ]
 
@@ -121,6 +126,7 @@ def test_a_right_hand_side_keeping_its_pairs_spares_the_stages_the_pair_search(c
     r.keep_pairs = True
     searched = _count_calls(monkeypatch, r.loop, "viscous_pairs")
     rng = np.random.default_rng(5)
+    P.v[fl] += rng.normal(0.0, 0.1, P.v[fl].shape)  # a flow in every case (the free-slip cavity starts at rest)
     for moved in (False, True):
         if moved:
             P.x[fl] += rng.normal(0.0, 0.01 * sim.model.dx, P.x[fl].shape)
@@ -154,12 +160,13 @@ def test_under_kdk_rkl2_no_stage_searches_the_pairs_again(monkeypatch):
     assert not Simulation(_model("cases/stretch.yaml", ["discretization.resolution=12"])).rhs_fn.keep_pairs
 
 
-def test_the_stages_without_no_slip_walls_leave_the_pressure_alone():
-    """The viscous stages recompute the fluid's pressure only where no-slip walls need it for
-    their state (the cavities); elsewhere (the free-surface stretch) only the volumes."""
+def test_the_stages_leave_the_pressure_alone_unless_walls_enter_the_viscous_pairs():
+    """The viscous stages recompute the fluid's pressure only where walls in the viscous pairs
+    need it for their state; elsewhere (free-slip walls, the free-surface stretch) only the volumes."""
     for case, sets in CASES:
-        recomputed = "cavity" in case
-        sim = Simulation(_model(case, sets))
+        model = _model(case, sets)
+        recomputed = model.scheme().loop_spec(model.dim).wall_viscosity is not None
+        sim = Simulation(model)
         P, r = sim.particles, sim.rhs_fn
         sim.rhs(0.0, P.x, P.v, P.rho)
         p, vol = r.p.copy(), r.vol.copy()

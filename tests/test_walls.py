@@ -142,7 +142,7 @@ def test_a_period_too_short_for_the_kernel_is_refused(tmp_path):
     assert "shorter than three kernel supports" in err
 
 
-def test_a_force_along_a_periodic_axis_needs_a_no_slip_wall(tmp_path):
+def test_a_force_along_a_periodic_axis_needs_a_wall_that_carries_viscous_force(tmp_path):
     err = refused(tmp_path, POISEUILLE, "physics.boundaries.0.slip=free_slip")
     assert "accelerate forever" in err
 

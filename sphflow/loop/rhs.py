@@ -88,7 +88,7 @@ class RightHandSide:
     def __call__(self, t: float, x, v, rho, m):
         """(dv/dt, drho/dt) of the fluid at a state of all particles; overwritten by the next call."""
         ph, nb, nf = self.phys, self.neighbours, self.n_fluid
-        self._update_list(x)
+        self.update_list(x)
         if self.keep_pairs:
             self._fit_stage_arrays()
         if self.forces:
@@ -111,9 +111,10 @@ class RightHandSide:
         call) at (v, rho), with the positions of the last right-hand side (its neighbour list and
         body forces are used again): bit for bit what a whole right-hand side would give there,
         at the cost of the viscous pairs only. The pairs within the cut-off and their kernel
-        gradients are found once for all calls between two right-hand sides (the positions are
-        the same), the equation of state and the walls' state recomputed; no pressure,
-        continuity, diffusion or forces. ``acc``, ``drho`` and the budget's parts keep the last
+        gradients are those the last right-hand side kept (``keep_pairs``), else found by the
+        first call after it, once for all calls until the next (the positions are the same); the
+        volumes recomputed, and where walls enter the viscous pairs the equation of state and the
+        walls' state; no pressure gradient, continuity, diffusion or forces. ``acc``, ``drho`` and the budget's parts keep the last
         right-hand side's values. Counts as one evaluation, and as one viscous evaluation."""
         nb, nf = self.neighbours, self.n_fluid
         if not self._stage_pairs_current:
@@ -128,8 +129,9 @@ class RightHandSide:
         self.viscous_evaluations += 1
         return self.acc_viscous
 
-    def _update_list(self, x) -> None:
-        """The neighbour list at x; the pairs kept for viscous() are stale if it was rebuilt."""
+    def update_list(self, x) -> None:
+        """The neighbour list at x; the pairs kept for viscous() are stale if it was rebuilt (every
+        update of the list goes through here, the shifter's too)."""
         builds = self.neighbours.builds
         self.neighbours.update(x)
         if self.neighbours.builds != builds:
@@ -149,8 +151,8 @@ class RightHandSide:
         without its pair sum: a snapshot's."""
         nb, nf = self.neighbours, self.n_fluid
         self.loop.fluid_state(rho, m, self.p, self.vol, self.eprm, nf)
-        if x.shape[0] > nf:
-            self._update_list(x)
+        if self.scheme.wall is not None:
+            self.update_list(x)
             self.loop.wall_state(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.wprm,
                                  nf, nb.offsets, nb.nbr)
 
@@ -158,7 +160,7 @@ class RightHandSide:
         """Renormalised SPH velocity gradient of the fluid (n_fluid, dim, dim), du_a/dx_b."""
         out = np.zeros((self.n_fluid, self.phys.dim, self.phys.dim))
         nb = self.neighbours
-        self._update_list(x)
+        self.update_list(x)
         self.loop.velocity_gradient(x, v, rho, m, self.phys.h, self.n_fluid, nb.offsets, nb.nbr, out)
         return out
 

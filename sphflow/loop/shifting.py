@@ -54,7 +54,7 @@ class Shifter:
         dt, the kernel sums ``conc`` and, if the law corrects, the changes of u and rho; nothing
         moves."""
         r, nb, nf = self.rhs, self.rhs.neighbours, self.rhs.n_fluid
-        nb.update(x)
+        r.update_list(x)
         vf = v[:nf]
         speed_max = float(np.sqrt(np.einsum("ij,ij->i", vf, vf).max())) if nf else 0.0
         args = (x, v, rho, m, r.phys.h, dt, speed_max, self.prm, self.cap, nf, self.correct, nb.offsets, nb.nbr,

@@ -385,14 +385,14 @@ def pushed_axes(forces, period: np.ndarray, x: np.ndarray) -> dict[int, float]:
 
 
 def periodic_forces_are_resisted(model: Model, start: Start) -> None:
-    """Without a wall whose viscous force resists it, a body force with a mean along a periodic
-    axis accelerates the fluid forever."""
+    """Without a wall whose viscous force resists it (a wall with a viscous mode, and a viscous
+    operator), a body force with a mean along a periodic axis accelerates the fluid forever."""
     period = np.array(model.period)
     if not model.forces or not np.any(period > 0):
         return
     P, wall = start.particles, model.wall
     for axis, mean in pushed_axes(model.scheme().forces, period, P.x[P.fluid]).items():
-        if wall is None or wall.plugin.viscous_velocity(wall.opts) is None:
+        if wall is None or model.viscous is None or wall.plugin.viscous_velocity(wall.opts) is None:
             raise refuse(model.case, "physics.forces",
                          f"the body force has a mean {mean:.3g} m/s^2 along the periodic axis {'xyz'[axis]} and no "
                          f"wall's viscous force resists it: the fluid would accelerate forever")

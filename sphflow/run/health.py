@@ -26,8 +26,8 @@ STEP_TOO_LARGE = ("a time step too large for the sound speed (lower time.cfl) or
 @njit(cache=True)
 def _state_summary(x, v, rho, rho0):
     """(all finite, max |rho/rho0 - 1|, the cloud's largest extent along an axis) in one pass: the
-    numpy expressions' arithmetic (so the same figures), without their temporaries and strided
-    reductions: at 99,856 particles 0.70 ms a step against 8.0 ms (fastest of 50; 2.4% of a
+    numpy expressions' arithmetic (so the same figures), without their temporaries and separate
+    passes over the arrays: at 99,856 particles 0.70 ms a step against 8.0 ms (fastest of 50; 2.4% of a
     2-thread run of the stretching square at L/dx 316 went to the numpy form)."""
     n, dim = x.shape
     for i in range(n):

@@ -92,9 +92,10 @@ class Simulation:
         log.info("the scene's reference and the start energies")
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
         if getattr(self.integrator, "lifts_viscous_limit", False):
-            # its stages call viscous() after right-hand sides: each keeps its pairs for them
-            self.rhs_fn.keep_pairs = bind_viscous(self.integrator, lambda: self.rhs_fn.acc_viscous,
-                                                  model.viscous_step(), self.viscous)
+            # its stages call viscous() after right-hand sides: each keeps its pairs for them, if
+            # there are stages (no viscous limit: none)
+            takes = bind_viscous(self.integrator, lambda: self.rhs_fn.acc_viscous, model.viscous_step(), self.viscous)
+            self.rhs_fn.keep_pairs = takes and model.viscous_step() is not None
         self.shifter = Shifter(self.rhs_fn, model.shifting, model.dx) if model.shifting is not None else None
         self.shifted = 0.0  # E_k + E_el + E_pot the shifts changed since the run (or its resumption) began
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
@@ -103,7 +104,7 @@ class Simulation:
         self.scene_field = lambda name, x, t: getattr(model.scene, name)(case.scene.opts, model.scene_context, x, t)
         self.scene_data = _scene_data(model)
         self.period = np.array(model.period)
-        # a force pushing along a periodic axis (against a no-slip wall: checks.py) has no periodic potential
+        # a force pushing along a periodic axis (against a wall's viscous force: checks.py) has no periodic potential
         pushed = pushed_axes(self.rhs_fn.forces, self.period, self.particles.x[self.particles.fluid])
         self.energy_checked = all(f.potential is not None for f, _ in self.rhs_fn.forces) and not pushed
         wanted = any(getattr(d.plugin, "step_integrals", False) for d in model.diagnostics)

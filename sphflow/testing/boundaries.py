@@ -263,11 +263,11 @@ def _couette_checks(label, chosen: Chosen, kernel, eos, viscous, nu) -> list[Che
                 for name in names]
     flow = _couette_flow(chosen, kernel, eos, viscous, nu)
     if mode != "extrapolated":
-        no_slip = Check(label, "boundary", names[0], 2, "skip", "the walls impose no slip only with the extrapolated "
-                                                               "velocity (here their own velocity)")
+        steady = Check(label, "boundary", names[0], 2, "skip", "the walls impose no slip only with the extrapolated "
+                                                              "velocity (here their own velocity)")
     else:
-        no_slip = _no_slip(label, names[0], flow)
-    return [no_slip, _wall_drag(label, names[1], flow)]
+        steady = _no_slip(label, names[0], flow)
+    return [steady, _wall_drag(label, names[1], flow)]
 
 
 def _no_slip(label, name, flow) -> Check:
@@ -282,11 +282,14 @@ def _no_slip(label, name, flow) -> Check:
 def _wall_drag(label, name, flow) -> Check:
     """A wall that carries viscous force drags each fluid particle it acts on towards its own
     velocity (the fluid-wall viscous part, ``acc_wall_viscous``, has the sign of u_wall - u along
-    the flow), and acts on some."""
+    the flow), and acts on some. Judged on the rows within the kernel's reach of one wall only (a
+    kernel reaching across the channel drags the middle rows both ways)."""
     rhs, u, y, scale = flow
+    reach = rhs.kernel.support * rhs.phys.h
+    one_wall = (y < reach) != (y > H - reach)
     u_wall = np.where(y < 0.5 * H, 0.0, SHEAR * H)  # the nearer wall's velocity
     a = rhs.split.acc_wall_viscous[:, 0] / scale
-    against = float(np.max(-a * np.sign(u_wall - u), initial=0.0))  # the largest push away from it
+    against = float(np.max((-a * np.sign(u_wall - u))[one_wall], initial=0.0))  # the largest push away from it
     acted = float(np.abs(a).max())
     return Check(label, "boundary", name, 2, verdict(against <= ROUNDOFF * max(acted, 1.0) and acted > ROUNDOFF),
                  f"fluid-wall viscous acceleration along the flow: largest {acted:.3g} nu S / dx (must be > 0), "
@@ -415,7 +418,8 @@ def boundary_checks(handler, *, options=None, kernel="gaussian", eos="linear", v
             return [Check(label, "boundary", "import target", None, "fail",
                           "cannot find the module attribute holding this handler; pass target='module:attribute'")]
         run = lambda: _wall_checks(label, handler, Chosen(label, handler, ht, opts), k, e, visc, nu)  # noqa: E731
-        names = ["wall: rest", "wall: hydrostatic pressure", "wall: momentum exchange", "wall: no-slip (Couette)"]
+        names = ["wall: rest", "wall: hydrostatic pressure", "wall: momentum exchange", "wall: no-slip (Couette)",
+                 "wall: viscous drag (Couette)"]
     elif handler.role == "periodic":
         run = lambda: _periodic_checks(label, handler, opts, k, e, visc, nu)  # noqa: E731
         names = ["periodic: uniform lattice", "periodic: translation", "periodic: images"]
