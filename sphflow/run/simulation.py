@@ -94,8 +94,9 @@ class Simulation:
         if getattr(self.integrator, "lifts_viscous_limit", False):
             # its stages call viscous() after right-hand sides: each keeps its pairs for them, if
             # there are stages (no viscous limit: none)
-            takes = bind_viscous(self.integrator, lambda: self.rhs_fn.acc_viscous, model.viscous_step(), self.viscous)
-            self.rhs_fn.keep_pairs = takes and model.viscous_step() is not None
+            dt_euler = model.viscous_step()
+            takes = bind_viscous(self.integrator, lambda: self.rhs_fn.acc_viscous, dt_euler, self.viscous)
+            self.rhs_fn.keep_pairs = takes and dt_euler is not None
         self.shifter = Shifter(self.rhs_fn, model.shifting, model.dx) if model.shifting is not None else None
         self.shifted = 0.0  # E_k + E_el + E_pot the shifts changed since the run (or its resumption) began
         self.reference = model.scene.reference(case.scene.opts, model.scene_context)
