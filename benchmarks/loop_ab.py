@@ -69,14 +69,16 @@ def main() -> None:
     finally:
         codegen.files = real
     nb, nf = r.neighbours, r.n_fluid
-    common = (P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion, r.grad, r.wprm, nf,
-              nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all, r.npairs)
+    state = (P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion, r.grad, r.wprm, nf,
+             nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all, r.npairs)
+    old_args = (P.x, P.v, r.vv, *state)  # the old tree's loop (before the walls' normals came in)
+    this = (P.x, P.v, r.vv, r.wn, *state)
     split = () if r.split is None else (r.split.all,)
     r._fit_stage_arrays()
     stages = (r._stage_j, r._stage_fr)
-    calls = {"old": lambda: old.rhs(*common, *split), "new": lambda: r.loop.rhs(*common, False, *stages, *split)}
+    calls = {"old": lambda: old.rhs(*old_args, *split), "new": lambda: r.loop.rhs(*this, False, *stages, *split)}
     if args.keep_pairs:
-        calls["new kept"] = lambda: r.loop.rhs(*common, True, *stages, *split)
+        calls["new kept"] = lambda: r.loop.rhs(*this, True, *stages, *split)
     acc = {}
     for name, call in calls.items():
         call()

@@ -35,7 +35,7 @@ def main() -> None:
     P, sh, r = sim.particles, sim.shifter, sim.rhs_fn
     sim.rhs(0.0, P.x, P.v, P.rho)
     nb, loop = r.neighbours, r.loop
-    rhs = fastest(lambda: loop.rhs(P.x, P.v, r.vv, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion,
+    rhs = fastest(lambda: loop.rhs(P.x, P.v, r.vv, r.wn, P.rho, P.m, r.vol, r.p, r.eprm, r.g, r.phys.h, r.vprm, r.diffusion,
                                    r.grad, r.wprm, P.n_fluid, nb.offsets, nb.nbr, r.drho_all, r.acc_all, r.avisc_all,
                                    r.npairs, False, r._stage_j, r._stage_fr), args.repeats)
     passes = {}

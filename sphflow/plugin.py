@@ -332,7 +332,9 @@ class Boundary:
     particle's fluid neighbours (sum W, sum W p, sum W rho (g - a_w) . r_wf), which the pair
     loop's wall pass calls, ``wall_viscosity(opts)`` (which velocity the fluid-wall viscous pairs
     see: ``"extrapolated"``, 2 u_w - u~ from the fluid, no slip; ``"wall"``, the wall particle's
-    own u_w; None: fluid-wall pairs carry no viscous force, free slip) and
+    own u_w; ``"mirrored"``, u~ reflected in the wall surface, free slip that still damps the
+    approach to the wall (needs the scene's wall normals); None: fluid-wall pairs carry no viscous
+    force, free slip) and
     ``parameters(opts, domain)``. A handler written before ``wall_viscosity`` may give
     ``no_slip(opts)`` instead (True: ``"extrapolated"``, False: None); read either through
     :meth:`viscous_velocity`. ``check(opts, domain)`` may refuse a set-up with a message
@@ -357,7 +359,7 @@ class Boundary:
 
     def viscous_velocity(self, opts) -> str | None:
         """The velocity the fluid-wall viscous pairs see with these options: ``"extrapolated"``,
-        ``"wall"`` or None (no fluid-wall viscous force), from ``wall_viscosity`` or ``no_slip``."""
+        ``"wall"``, ``"mirrored"`` or None (no fluid-wall viscous force), from ``wall_viscosity`` or ``no_slip``."""
         if self.wall_viscosity is not None:
             choice = self.wall_viscosity(opts)
             if choice not in WALL_VISCOSITIES:
@@ -369,7 +371,7 @@ class Boundary:
         return None
 
 
-WALL_VISCOSITIES = ("extrapolated", "wall", None)  # what Boundary.wall_viscosity may give
+WALL_VISCOSITIES = ("extrapolated", "wall", "mirrored", None)  # what Boundary.wall_viscosity may give
 
 
 # --------------------------------------------------------------------------------------------

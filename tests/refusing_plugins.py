@@ -4,6 +4,7 @@ import dataclasses
 
 from sphflow_std.integrators.kick_drift_kick import KickDriftKick
 from sphflow_std.kernels.gaussian import KERNEL as GAUSSIAN
+from sphflow_std.scenes.hydrostatic_tank import HydrostaticTank
 from sphflow_std.scenes.lid_driven_cavity import LidDrivenCavity
 from sphflow_std.scenes.square_patch import SquarePatch
 
@@ -21,15 +22,15 @@ class _ThroughLid(LidDrivenCavity):
         return state
 
 
-class _LidWithoutNormal(LidDrivenCavity):
-    """The cavity with a lid that gives no normal."""
-
-    name = "lid_without_normal"
+def _without_normal(scene: type, wall: str, name: str):
+    """``scene`` whose wall set ``wall`` gives no normal, registered as ``name``."""
 
     def build(self, opts, ctx):
-        state = super().build(opts, ctx)
-        state.walls["lid"].normal = None
+        state = scene.build(self, opts, ctx)
+        state.walls[wall].normal = None
         return state
+
+    return type(f"_{scene.__name__}Without{wall.title()}Normal", (scene,), {"name": name, "build": build})()
 
 
 class _SpacingRaises(SquarePatch):
@@ -53,7 +54,10 @@ class _CountRaises(SquarePatch):
         raise OverflowError("too many to count")
 
 
-THROUGH_LID, LID_WITHOUT_NORMAL = _ThroughLid(), _LidWithoutNormal()
+THROUGH_LID = _ThroughLid()
+LID_WITHOUT_NORMAL = _without_normal(LidDrivenCavity, "lid", "lid_without_normal")  # a moving wall's
+TANK_WITHOUT_NORMALS = _without_normal(HydrostaticTank, "wall", "tank_without_normals")  # fixed walls'
+
 SPACING_RAISES, ZERO_SPACING, COUNT_RAISES = _SpacingRaises(), _ZeroSpacing(), _CountRaises()
 
 

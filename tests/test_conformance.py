@@ -73,13 +73,14 @@ def test_every_installed_boundary_handler_conforms(name, options):
 @pytest.mark.parametrize("name,options", [p for p in option_sets("boundary")
                                           if registry.get("boundary", p.values[0]).role == "wall"])
 def test_every_wall_handler_conforms_with_a_viscous_term(name, options):
-    # the viscous path compiles and keeps the rest; a no-slip handler keeps Couette flow steady
+    # the viscous path compiles and keeps the rest; a no-slip handler keeps Couette flow steady; a
+    # mirroring one is free slip, which drags towards no velocity (tests/test_walls.py tests it)
     checks = testing.check_boundary(name, options=options, viscous="monaghan_gingold")
     status = {c.name: c.status for c in checks}
     handler = registry.get("boundary", name)
     velocity = handler.viscous_velocity(testing.base.options_of(handler, options))
     assert status["wall: no-slip (Couette)"] == ("pass" if velocity == "extrapolated" else "skip")
-    assert status["wall: viscous drag (Couette)"] == ("skip" if velocity is None else "pass")
+    assert status["wall: viscous drag (Couette)"] == ("skip" if velocity in (None, "mirrored") else "pass")
 
 
 def _loop_without_wall_viscosity(monkeypatch):

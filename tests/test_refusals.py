@@ -56,6 +56,8 @@ REFUSALS = [
      "g has 3 entries for a 2D scene"),
     ("wall moving through itself MOVED", CAVITY, ("scene.name=through_lid",) + SMALL, "not tangent to it"),
     ("moving wall without a normal MOVED", CAVITY, ("scene.name=lid_without_normal",) + SMALL, "gives no normal"),
+    ("mirroring walls without normals", TANK, ("scene.name=tank_without_normals", "physics.boundaries.0.slip=mirrored")
+     + SMALL, "needs every wall particle's unit normal"),
     ("shifting integrator without reset MOVED", TG, ("time.integrator=kdk_no_reset",) + SMALL, "has no reset()"),
     ("shifting at a free surface MOVED", STRETCH, ("physics.shifting=fickian",) + SMALL, "does not treat a free surface"),
     ("no reference for these options NEW", WAVE, ("fluid.nu=1.0",), "the wave may be overdamped"),
@@ -89,7 +91,7 @@ def refusing(tmp_path, on_path):
     """The plugins of tests/refusing_plugins.py, installed as a distribution."""
     on_path(distribution(tmp_path / "site", "sphflow-refusing", "0.1", {
         "sphflow.scenes": [f"{name} = refusing_plugins:{name.upper()}"
-                           for name in ("through_lid", "lid_without_normal", "spacing_raises", "zero_spacing",
+                           for name in ("through_lid", "lid_without_normal", "tank_without_normals", "spacing_raises", "zero_spacing",
                                        "count_raises")],
         "sphflow.kernels": ["planar_gaussian = refusing_plugins:PLANAR_KERNEL"],
         "sphflow.integrators": ["kdk_no_reset = refusing_plugins:NoReset"]}))

@@ -184,3 +184,38 @@ def test_a_wall_moving_across_itself_is_refused():
     moving_walls_are_tangent(lid([1e-3, 0.0]), model)
     with pytest.raises(CaseError, match="not tangent"):
         moving_walls_are_tangent(lid([1e-3, 1e-4]), model)
+
+
+def mirrored_wall_flow(slip):
+    """One fluid particle half a spacing above a flat wall (three layers, symmetric about it),
+    moving along the wall and towards it, and one right-hand side of it with walls of ``slip``."""
+    from sphflow.loop.rhs import Physics, RightHandSide
+    from sphflow.loop.scheme import Scheme, choose
+
+    dx, u = 0.01, np.array([1.0, -0.2])
+    wall = np.array([[k * dx, -(layer + 0.5) * dx] for layer in range(3) for k in range(-8, 9)])
+    x = np.ascontiguousarray(np.vstack([[0.0, 0.5 * dx], wall]))
+    v = np.zeros_like(x)
+    v[0] = u
+    rho = np.full(len(x), 1000.0)
+    scheme = Scheme(kernel=choose("kernel", "gaussian"), eos=choose("eos", "linear"),
+                    viscous=choose("viscous", "artificial"), wall=choose("boundary", "dummy_wall", {"slip": slip}))
+    rhs = RightHandSide(len(x), Physics(dim=2, h=4 / 3 * dx, rho0=1000.0, c0=10.0, mu=1e-3), scheme, n_fluid=1,
+                        wall_normal=np.tile([0.0, 1.0], (len(wall), 1)))
+    rhs(0.0, x, v, rho, rho * dx * dx)
+    return rhs, u
+
+
+def test_mirrored_walls_see_the_fluid_reflected_in_the_wall():
+    """slip: mirrored: a wall particle that one fluid particle reaches takes its velocity with the
+    normal part reversed (one reached by none, its own); so the fluid-wall viscous force on it is
+    along the normal, pushing it off the wall it approaches, with no drag along the wall, where the
+    walls' own velocity (slip: wall_velocity) drags it back."""
+    rhs, u = mirrored_wall_flow("mirrored")
+    reached = np.abs(rhs.vv[1:]).sum(axis=1) > 0.0
+    assert 0 < reached.sum() < len(reached)
+    np.testing.assert_array_equal(rhs.vv[1:][reached], np.tile([u[0], -u[1]], (reached.sum(), 1)))
+    along, off = rhs.split.acc_wall_viscous[0]
+    assert off > 0.0 and abs(along) <= 1e-12 * off
+    drag = mirrored_wall_flow("wall_velocity")[0].split.acc_wall_viscous[0, 0]
+    assert drag < -1e-3 * off

@@ -136,7 +136,8 @@ def source_for(spec: LoopSpec) -> str:
     flags = {"VISCOUS": spec.has("viscous"), "D2W": spec.uses_d2w, "BETA": not spec.zero_beta,
              "DIFFUSION": spec.has("diffusion"), "GRADIENT": spec.diffusion_gradient,
              "WALLS": spec.has("wall"), "WALL_VISCOUS": spec.wall_viscosity is not None,
-             "NO_SLIP": spec.wall_viscosity == "extrapolated", "PERIODIC": bool(spec.periodic_axes),
+             "GHOST": spec.wall_viscosity in ("extrapolated", "mirrored"),
+             "MIRRORED": spec.wall_viscosity == "mirrored", "PERIODIC": bool(spec.periodic_axes),
              "SPLIT": spec.splits,
              "SHIFTING": spec.has("shifting"), "SHIFTING_SURFACE": spec.shifting_surface}
     period = tuple(spec.period) or (0.0,) * spec.dim

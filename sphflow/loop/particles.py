@@ -23,6 +23,7 @@ class Particles:
     set_names: tuple[str, ...] = ("fluid",)
     set_kinds: tuple[str, ...] = ("fluid",)
     n_fluid: int = 0
+    wall_normal: np.ndarray | None = None  # (N - n_fluid, dim) the wall rows' unit normals, if every wall set gives them
 
     @classmethod
     def from_arrays(cls, x, v, rho, m) -> "Particles":
@@ -52,6 +53,10 @@ class Particles:
 
         x, v = stack("x", (dim,)), stack("v", (dim,))
         n = x.shape[0]
+        walls = parts[1:]
+        normal = (np.ascontiguousarray(np.concatenate([np.asarray(s.normal, dtype=np.float64).reshape(len(s.m), dim)
+                                                       for s in walls]))
+                  if walls and all(s.normal is not None for s in walls) else None)
         return cls(
             x=x, v=v, rho=stack("rho", ()), m=stack("m", ()),
             pid=np.arange(n, dtype=np.int64),
@@ -59,6 +64,7 @@ class Particles:
             set_names=tuple(names),
             set_kinds=tuple(s.kind for s in parts),
             n_fluid=len(parts[0].m),
+            wall_normal=normal,
         )
 
     @property

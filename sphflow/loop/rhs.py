@@ -48,8 +48,10 @@ class _Split:
 
 
 class RightHandSide:
-    def __init__(self, n: int, phys: Physics, scheme: Scheme, n_fluid: int | None = None):
-        """``n`` particles, the first ``n_fluid`` (all, if None) of them fluid, the rest walls."""
+    def __init__(self, n: int, phys: Physics, scheme: Scheme, n_fluid: int | None = None,
+                 wall_normal: np.ndarray | None = None):
+        """``n`` particles, the first ``n_fluid`` (all, if None) of them fluid, the rest walls, of
+        unit normals ``wall_normal`` (n - n_fluid rows; needed only by a handler that mirrors)."""
         self.phys, self.scheme = phys, scheme
         self.n_fluid = n if n_fluid is None else n_fluid
         self.kernel = scheme.kernel.plugin
@@ -74,6 +76,13 @@ class RightHandSide:
         self.split = _Split(n, nf, phys.dim, walls=wall is not None, diffusion=dd is not None) if spec.splits else None
         self.g = np.zeros((n, phys.dim))  # body force at every particle (walls: for their pressure)
         self.vv = np.zeros((n, phys.dim)) if wall else np.zeros((1, phys.dim))
+        self.wn = np.zeros((1, phys.dim))  # the walls' unit normals, rows as vv's, where the loop reads them
+        if spec.wall_viscosity == "mirrored":
+            if wall_normal is None or np.shape(wall_normal) != (n - self.n_fluid, phys.dim):
+                raise ValueError(f"the wall handler '{wall.name}' mirrors the fluid's velocity in the wall: it needs "
+                                 f"the unit normal of every wall particle, which the scene does not give")
+            self.wn = np.zeros((n, phys.dim))
+            self.wn[self.n_fluid:] = wall_normal
         self.grad = np.zeros((n, phys.dim)) if dd and dd.plugin.needs_gradient else np.zeros((1, phys.dim))
         self.npairs = np.zeros(n, np.int64)
         self.evaluations = 0  # passes of the pair loop: whole right-hand sides and viscous ones
@@ -97,7 +106,7 @@ class RightHandSide:
                 force.add(x, t, prm, self.g)
             self.gmax = float(np.sqrt((self.g[:nf] ** 2).sum(axis=1).max())) if nf else 0.0
         split = () if self.split is None else (self.split.all,)
-        self.loop.rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
+        self.loop.rhs(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
                       self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all, self.avisc_all,
                       self.npairs, self.keep_pairs, self._stage_j, self._stage_fr, *split)
         self._stage_pairs_current = self.keep_pairs  # else the positions may have moved
@@ -122,7 +131,7 @@ class RightHandSide:
             self.loop.viscous_pairs(x, self.phys.h, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j,
                                     self._stage_fr)
             self._stage_pairs_current = True
-        self.loop.viscous_rhs(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.vprm,
+        self.loop.viscous_rhs(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.vprm,
                               self.wprm, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j, self._stage_fr,
                               self.avisc_all)
         self.evaluations += 1
@@ -153,7 +162,7 @@ class RightHandSide:
         self.loop.fluid_state(rho, m, self.p, self.vol, self.eprm, nf)
         if self.scheme.wall is not None:
             self.update_list(x)
-            self.loop.wall_state(x, v, self.vv, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.wprm,
+            self.loop.wall_state(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.wprm,
                                  nf, nb.offsets, nb.nbr)
 
     def velocity_gradient(self, x, v, rho, m) -> np.ndarray:

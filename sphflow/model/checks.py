@@ -61,7 +61,8 @@ class Start:
         from ..run.simulation import right_hand_side
 
         P = self.particles
-        return Shifter(right_hand_side(self.model, P.n, P.n_fluid), self.model.shifting, self.model.dx)
+        return Shifter(right_hand_side(self.model, P.n, P.n_fluid, P.wall_normal), self.model.shifting,
+                       self.model.dx)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -292,6 +293,16 @@ def moving_walls_are_tangent(walls: dict, model: Model) -> None:
                             f"move, they may only slide along themselves")
 
 
+def mirroring_walls_have_normals(model: Model, start: Start) -> None:
+    """A wall handler that mirrors the fluid's velocity in the wall reads every wall particle's
+    unit normal from the scene."""
+    wall = model.wall
+    if wall is not None and wall.plugin.viscous_velocity(wall.opts) == "mirrored" and start.particles.wall_normal is None:
+        raise refuse(model.case, "physics.boundaries",
+                     f"'{wall.name}' mirrors the fluid's velocity in the wall and needs every wall particle's unit "
+                     f"normal, which scene '{model.case.scene.name}' does not give")
+
+
 def shifting_integrator_resets(model: Model, start: Start) -> None:
     """Shifting changes the state between steps: an integrator whose carried-over data (a
     first-same-as-last slope) would be stale after it must be able to reset it."""
@@ -428,7 +439,7 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     one_handler_per_role, walls_have_a_handler, periods_match_the_scene,
     memory, enough_particles, frames_not_too_close, bounded_steps, kernel_within_the_body,
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, forces_fit_the_scene,
-    walls_slide_along_themselves, shifting_integrator_resets, shifting_without_a_free_surface,
+    walls_slide_along_themselves, mirroring_walls_have_normals, shifting_integrator_resets, shifting_without_a_free_surface,
     scene_gives_its_reference, scene_data_available, sampled_points_inside_the_domain, periodic_forces_are_resisted,
     super_stepping_reaches, step_integrals_on_the_trajectory,
 ]

@@ -87,7 +87,7 @@ class Simulation:
         P = self.particles
         stop_if_asked(should_stop, "after building the particles")
         log.info("loading the pair loop (compiled once, then cached)")
-        self.rhs_fn = right_hand_side(model, P.n, P.n_fluid)
+        self.rhs_fn = right_hand_side(model, P.n, P.n_fluid, P.wall_normal)
         stop_if_asked(should_stop, "after loading the pair loop")
         log.info("the scene's reference and the start energies")
         self.integrator = model.integrator.plugin(P.n_fluid, model.dim, model.integrator.opts)
@@ -405,12 +405,13 @@ def _scene_data(model: Model) -> dict:
             for d in model.diagnostics for name in getattr(d.plugin, "scene_data", ())}
 
 
-def right_hand_side(model: Model, n: int, n_fluid: int | None = None) -> RightHandSide:
-    """The right-hand side of ``model`` for n particles (the first n_fluid fluid): exactly the
-    terms the case names."""
+def right_hand_side(model: Model, n: int, n_fluid: int | None = None,
+                    wall_normal: np.ndarray | None = None) -> RightHandSide:
+    """The right-hand side of ``model`` for n particles (the first n_fluid fluid, the walls of unit
+    normals ``wall_normal``): exactly the terms the case names."""
     f = model.case.fluid
     return RightHandSide(n, Physics(dim=model.dim, h=model.h, rho0=f.rho0, c0=f.c0, mu=model.mu),
-                         model.scheme(), n_fluid=n_fluid)
+                         model.scheme(), n_fluid=n_fluid, wall_normal=wall_normal)
 
 
 def _step_towards(dt: float, remaining: float) -> float:

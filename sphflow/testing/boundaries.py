@@ -150,6 +150,8 @@ class Tank:
         box = _cells((-layers * dx, -layers * dx), (nx + 2 * layers, ROWS + 2 * layers), dx)
         inside = (box[:, 0] > 0.0) & (box[:, 0] < WIDTH) & (box[:, 1] > 0.0)
         walls = box[~inside]
+        normal = np.stack([(walls[:, 0] < 0.0) * 1.0 - (walls[:, 0] > WIDTH), (walls[:, 1] < 0.0) * 1.0], axis=1)
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)  # of the nearest face, into the fluid (corners: the diagonal)
         self.x = np.ascontiguousarray(np.vstack([fluid, walls]))
         self.nf, n = len(fluid), len(self.x)
         p = _hydrostatic(eos, H - self.x[:, 1])
@@ -163,7 +165,7 @@ class Tank:
                         forces=((UNIFORM_GRAVITY, np.array([0.0, -G])),),
                         wall_parameters=_wall_parameters(wall, dx, self.h, kernel))
         self.rhs = RightHandSide(n, Physics(dim=2, h=self.h, rho0=RHO0, c0=C0, mu=RHO0 * nu), scheme,
-                                 n_fluid=self.nf)
+                                 n_fluid=self.nf, wall_normal=normal)
         self.eos = eos
 
     def wall_force(self, acc) -> np.ndarray:
@@ -247,7 +249,9 @@ def _couette_flow(chosen: Chosen, kernel, eos, viscous, nu):
     rho = np.full(n, RHO0)
     scheme = Scheme(kernel=kernel, eos=eos, viscous=viscous, wall=chosen, period=(columns * dx, 0.0),
                     wall_parameters=_wall_parameters(chosen, dx, h, kernel))
-    rhs = RightHandSide(n, Physics(dim=2, h=h, rho0=RHO0, c0=C0, mu=RHO0 * nu), scheme, n_fluid=nf)
+    normal = np.repeat([[0.0, 1.0], [0.0, -1.0]], [len(below), len(above)], axis=0)
+    rhs = RightHandSide(n, Physics(dim=2, h=h, rho0=RHO0, c0=C0, mu=RHO0 * nu), scheme, n_fluid=nf,
+                        wall_normal=normal)
     rhs(0.0, x, v, rho, rho * dx * dx)
     return rhs, v[:nf, 0], fluid[:, 1], nu * shear / dx
 
@@ -258,9 +262,10 @@ def _couette_checks(label, chosen: Chosen, kernel, eos, viscous, nu) -> list[Che
     if viscous is None:
         return [Check(label, "boundary", name, 2, "skip", "no viscous operator given (viscous=...)") for name in names]
     mode = chosen.plugin.viscous_velocity(chosen.opts)
-    if mode is None:
-        return [Check(label, "boundary", name, 2, "skip", "free slip: the walls carry no viscous force")
-                for name in names]
+    if mode in (None, "mirrored"):
+        why = ("free slip: the walls carry no viscous force" if mode is None else
+               "free slip: the walls see the fluid's own tangential velocity, mirrored, and drag it towards none")
+        return [Check(label, "boundary", name, 2, "skip", why) for name in names]
     flow = _couette_flow(chosen, kernel, eos, viscous, nu)
     if mode != "extrapolated":
         steady = Check(label, "boundary", names[0], 2, "skip", "the walls impose no slip only with the extrapolated "

@@ -8,7 +8,8 @@ neighbours f with the hydrostatic correction of the body force (their eq. 27),
 its density from the equation of state, and for the viscous term (no-slip) the velocity
 2 u_w - u~_w, u~_w = sum_f u_f W_wf / sum_f W_wf, so the fluid sees the prescribed wall velocity
 u_w at the wall surface (their eq. 22-23). Free slip drops the fluid-wall viscous pairs;
-``wall_velocity`` keeps them with the wall particle's own velocity u_w (see the option). With
+``wall_velocity`` keeps them with the wall particle's own velocity u_w, ``mirrored`` with u~
+reflected in the wall (see the option). With
 ``nonnegative_pressure`` the wall pressure is clamped at zero (see the option). The
 continuity and pressure terms use u_w itself. Walls do not move (a_w = 0); a wall may slide
 along itself with a constant prescribed velocity (Couette flow).
@@ -23,10 +24,17 @@ from sphflow.plugin import Boundary, Options
 
 
 class WallOptions(Options):
-    slip: Literal["no_slip", "free_slip", "wall_velocity"] = "no_slip"
+    slip: Literal["no_slip", "free_slip", "wall_velocity", "mirrored"] = "no_slip"
     """What the viscous term does at the wall: ``no_slip`` (Adami's extrapolated 2 u_w - u~),
     ``free_slip`` (no fluid-wall viscous pairs), ``wall_velocity`` (fluid-wall pairs with the
-    wall particle's own velocity u_w).
+    wall particle's own velocity u_w), ``mirrored`` (fluid-wall pairs with u~ reflected in the
+    wall surface: its tangential part kept, its normal part reversed, the velocity of Colagrossi
+    & Landrini's (J. Comput. Phys. 191, 2003) free-slip ghost particles; needs the scene's wall
+    normals). ``mirrored`` is free slip for the shear (no tangential difference) that still damps
+    a particle's approach to the wall (twice its normal velocity), what free slip lacks: on the
+    dam-break impact, with ``nonnegative_pressure``, the surge reaches the far wall at T = 2.647 /
+    2.545 / 2.511 at H/dx 20 / 40 / 80 against Buchner's 2.478, where no-slip arrives at 3.22 at
+    H/dx 40 (docs/validation/dam_break.md, "Free slip by mirroring").
 
     Why ``wall_velocity``: it is what the peer codes' dam breaks do. PySPH's WCSPHScheme
     (pysph/sph/scheme.py, get_equations) sums its MomentumEquation, artificial viscosity
@@ -70,7 +78,7 @@ def wall_pressure(sum_w, sum_wp, sum_rho_g_r, prm):
     return p_w
 
 
-_WALL_VISCOSITY = {"no_slip": "extrapolated", "wall_velocity": "wall", "free_slip": None}
+_WALL_VISCOSITY = {"no_slip": "extrapolated", "wall_velocity": "wall", "mirrored": "mirrored", "free_slip": None}
 
 
 def wall_viscosity(opts):
@@ -95,5 +103,5 @@ DUMMY_WALL = Boundary(
     parameters=parameters,
     check=check,
     reference="Adami, Hu & Adams, J. Comput. Phys. 231, 7057-7075 (2012), eqs. 22-28",
-    conformance=({"slip": "free_slip"}, {"slip": "wall_velocity"}),
+    conformance=({"slip": "free_slip"}, {"slip": "wall_velocity"}, {"slip": "mirrored"}),
 )
