@@ -4,7 +4,11 @@ For each L/dx and thread count, runs alternate between sphflow (RK4, kick-drift-
 at cfl 1 as cases/stretch_rkl2.yaml steps: real `sphflow run cases/stretch.yaml` processes, output,
 health checks and checkpoints included) and PySPH (EPEC, RK4: `pysph_stretch.py` in PySPH's own
 virtual environment, made by `pysph_env.py` on first use, starting from the same particles);
-`--runners` picks some of them (PySPH's RK4 costs twice its EPEC for the same answer). Each run records the CPU time other processes
+`--runners` picks some of them (PySPH's RK4 costs twice its EPEC for the same answer). The code
+``sphflow_pysph_form`` is sphflow with PySPH's form of the equations (its plain Gaussian,
+`pysph_gaussian.py` here; p_i/rho_i^2 + p_j/rho_j^2; continuity over masses), which gives PySPH's
+E_k(1) where sphflow's own form differs from it by 0.4-0.7%: time to the same answer at matched
+accuracy. Each run records the CPU time other processes
 used meanwhile (/proc/stat busy time minus the run's own CPU time); a run during which others
 used more than --max-other-load cores is discarded and reported as such. A first round at
 --warmup-resolution on each thread count warms both codes' compile caches and is not counted.
@@ -13,7 +17,7 @@ Printed (markdown) and written to OUT/peers.csv: per code and integrator, steps,
 process wall seconds (what a user waits: start-up included), loop seconds (sphflow's
 ``wall_time_s``, PySPH's solve()), microseconds per particle right-hand side, E_k(1)/E_k0, its
 gap to the independent continuum reference (as the `reference` diagnostic defines it), and its
-difference from sphflow RK4's E_k(1) (matched accuracy: within 0.1%?).
+difference from sphflow RK4's and from PySPH EPEC's E_k(1) (matched accuracy: within 0.1%?).
 
     python benchmarks/peers/stretch_peers.py --resolutions 40 80 160 --threads 1 2 --repeats 2
     python benchmarks/peers/stretch_peers.py --resolutions 160 --threads 2 --repeats 1 \
@@ -43,8 +47,14 @@ CASE = HERE.parents[1] / "cases" / "stretch.yaml"
 SPHFLOW = Path(sys.executable).with_name("sphflow")
 # sphflow's integrators as the benchmark runs them: the case's settings beyond time.integrator
 SPHFLOW_SETTINGS = {"rk4": {}, "kick_drift_kick": {}, "kdk_rkl2": {"time.cfl": 1.0}}
+# sphflow's forms of the equations: its own (the case's), and PySPH's (the kernel by the entry
+# point that sphflow_env() installs into the run's environment)
+FORMS = {"sphflow": {}, "sphflow_pysph_form": {"discretization.kernel": "pysph_gaussian",
+                                               "physics.pressure_gradient": "monaghan", "physics.continuity": "mass"}}
 RUNNERS = [("sphflow", "rk4"), ("PySPH", "epec"), ("sphflow", "kick_drift_kick"), ("PySPH", "rk4"),
-           ("sphflow", "kdk_rkl2")]
+           ("sphflow", "kdk_rkl2"), ("sphflow_pysph_form", "rk4"), ("sphflow_pysph_form", "kick_drift_kick"),
+           ("sphflow_pysph_form", "kdk_rkl2")]
+DEFAULT_RUNNERS = RUNNERS[:5]
 
 
 @dataclass
@@ -111,15 +121,27 @@ def continuum_ratio(sim) -> float:
     return sim.reference_at(1.0)["kinetic_energy"] / sim.reference_at(0.0)["kinetic_energy"]
 
 
-def run_sphflow(resolution: int, threads: int, integrator: str, folder: Path) -> Result:
+def sphflow_env(folder: Path) -> dict:
+    """The environment of sphflow's runs: PySPH's Gaussian importable and registered as the kernel
+    ``pysph_gaussian`` (a distribution of its own in ``folder``, as a third-party plugin is)."""
+    info = folder / "site" / "sphflow_peers-0.1.dist-info"
+    info.mkdir(parents=True, exist_ok=True)
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: sphflow-peers\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[sphflow.kernels]\npysph_gaussian = pysph_gaussian:KERNEL\n")
+    paths = [str(folder / "site"), str(HERE), os.environ.get("PYTHONPATH", "")]
+    return dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in paths if p))
+
+
+def run_sphflow(resolution: int, threads: int, code: str, integrator: str, folder: Path, env: dict) -> Result:
     out = Path(tempfile.mkdtemp(dir=folder))
-    env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
-    settings = {"discretization.resolution": resolution, "time.integrator": integrator, **SPHFLOW_SETTINGS[integrator]}
+    env = dict(env, NUMBA_NUM_THREADS=str(threads))
+    settings = {"discretization.resolution": resolution, "time.integrator": integrator, **SPHFLOW_SETTINGS[integrator],
+                **FORMS[code]}
     sets = [arg for key, value in settings.items() for arg in ("--set", f"{key}={value}")]
     _, wall, load = timed([str(SPHFLOW), "run", str(CASE), *sets, "--out", str(out)], env)
     with xr.open_dataset(out / "stretch.nc") as ds:
         ek = ds.kinetic_energy.values
-        return Result(resolution, threads, "sphflow", integrator, int(ds.attrs["steps"]),
+        return Result(resolution, threads, code, integrator, int(ds.attrs["steps"]),
                       int(ds.attrs["rhs_evaluations"]), int(ds.attrs["n_fluid_particles"]), wall,
                       float(ds.attrs["wall_time_s"]), load, float(ek[-1] / ek[0]), True)
 
@@ -136,22 +158,26 @@ def run_pysph(python: Path, state: Path, resolution: int, threads: int, integrat
 
 def table(results: list[Result], continuum: dict[int, float]) -> str:
     rows = ["| L/dx | threads | code | integrator | steps | rhs | wall s (kept runs) | loop s | us / particle-rhs "
-            "| E_k(1)/E_k0 | gap to continuum | vs sphflow RK4 | discarded |", "|" + "---|" * 13]
+            "| E_k(1)/E_k0 | gap to continuum | vs sphflow RK4 | vs PySPH EPEC | discarded |", "|" + "---|" * 14]
     keys = sorted({(r.resolution, r.threads, r.code, r.integrator) for r in results},
-                  key=lambda k: (k[0], k[1], k[2] != "sphflow", k[3]))
+                  key=lambda k: (k[0], k[1], k[2] == "PySPH", k[2], k[3]))
+
+    def versus(r, code, integ):
+        base = [b.ek_ratio for b in results if (b.resolution, b.code, b.integrator) == (r.resolution, code, integ)]
+        return f"{r.ek_ratio / base[0] - 1:+.2%}" if base else ""
+
     for res, threads, code, integ in keys:
         runs = [r for r in results if (r.resolution, r.threads, r.code, r.integrator) == (res, threads, code, integ)]
         kept = [r for r in runs if r.kept]
-        base = [r.ek_ratio for r in results if (r.resolution, r.code, r.integrator) == (res, "sphflow", "rk4")]
         if not kept:
-            rows.append(f"| {res} | {threads} | {code} | {integ} | | | all discarded | | | | | | {len(runs)} |")
+            rows.append(f"| {res} | {threads} | {code} | {integ} | | | all discarded | | | | | | | {len(runs)} |")
             continue
         r0, loop = kept[0], np.mean([r.loop_s for r in kept])
         per = loop / (r0.n_particles * r0.rhs) * 1e6
         walls = " / ".join(f"{r.wall_s:.1f}" for r in kept)
-        versus = f"{r0.ek_ratio / base[0] - 1:+.2%}" if base else ""
         rows.append(f"| {res} | {threads} | {code} | {integ} | {r0.steps} | {r0.rhs} | {walls} | {loop:.1f} | {per:.2f} "
-                    f"| {r0.ek_ratio:.5f} | {r0.ek_ratio / continuum[res] - 1:+.1%} | {versus} | {len(runs) - len(kept)} |")
+                    f"| {r0.ek_ratio:.5f} | {r0.ek_ratio / continuum[res] - 1:+.1%} | {versus(r0, 'sphflow', 'rk4')} "
+                    f"| {versus(r0, 'PySPH', 'epec')} | {len(runs) - len(kept)} |")
     return "\n".join(rows)
 
 
@@ -166,8 +192,9 @@ def main(argv=None) -> int:
     ap.add_argument("--resolutions", type=int, nargs="+", default=[40, 80, 160])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeats", type=int, default=2)
-    ap.add_argument("--runners", type=_runner, nargs="+", default=RUNNERS, metavar="CODE:INTEGRATOR",
-                    help="which to run, e.g. sphflow:kdk_rkl2 PySPH:epec (default: all five)")
+    ap.add_argument("--runners", type=_runner, nargs="+", default=DEFAULT_RUNNERS, metavar="CODE:INTEGRATOR",
+                    help="which to run, e.g. sphflow:kdk_rkl2 PySPH:epec sphflow_pysph_form:kdk_rkl2 (default: "
+                         "sphflow's and PySPH's own forms, all five)")
     ap.add_argument("--warmup-resolution", type=int, default=20, help="L/dx of the uncounted warm-up round")
     ap.add_argument("--max-other-load", type=float, default=0.1, help="cores others may use during a kept run")
     ap.add_argument("--pysph-venv", type=Path, default=Path.home() / ".cache" / "sphflow" / "peers" / "pysph-venv")
@@ -178,11 +205,11 @@ def main(argv=None) -> int:
     work = Path(tempfile.mkdtemp(dir=args.out))
     states = {res: initial_state(res, work) for res in {*args.resolutions, args.warmup_resolution}}
     continuum = {res: ratio for res, (_, ratio) in states.items()}
-    runners = args.runners
+    runners, env = args.runners, sphflow_env(work)
 
     def once(res, threads, code, integ):
-        if code == "sphflow":
-            return run_sphflow(res, threads, integ, work)
+        if code in FORMS:
+            return run_sphflow(res, threads, code, integ, work, env)
         return run_pysph(python, states[res][0], res, threads, integ, work)
 
     for threads in args.threads:  # warm-up, not counted: both codes' compile caches (PySPH's OpenMP build too)
