@@ -219,3 +219,23 @@ def test_mirrored_walls_see_the_fluid_reflected_in_the_wall():
     assert off > 0.0 and abs(along) <= 1e-12 * off
     drag = mirrored_wall_flow("wall_velocity")[0].split.acc_wall_viscous[0, 0]
     assert drag < -1e-3 * off
+
+
+def test_mirroring_walls_need_unit_normals():
+    from types import SimpleNamespace
+
+    from sphflow.case.load import load_case
+    from sphflow.errors import CaseError
+    from sphflow.model.checks import mirroring_walls_have_normals
+    from sphflow.model.compose import compose
+
+    model = compose(load_case(TANK, {"physics.boundaries.0.slip": "mirrored"}))
+
+    def start(normal):
+        return SimpleNamespace(particles=SimpleNamespace(wall_normal=normal))
+
+    mirroring_walls_have_normals(model, start(np.tile([0.6, 0.8], (4, 1))))
+    with pytest.raises(CaseError, match="unit normals; scene 'hydrostatic_tank' gives normals of length 1 to 2"):
+        mirroring_walls_have_normals(model, start(np.array([[0.6, 0.8], [0.0, 2.0]])))
+    with pytest.raises(CaseError, match="does not give"):
+        mirroring_walls_have_normals(model, start(None))

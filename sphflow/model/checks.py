@@ -297,10 +297,18 @@ def mirroring_walls_have_normals(model: Model, start: Start) -> None:
     """A wall handler that mirrors the fluid's velocity in the wall reads every wall particle's
     unit normal from the scene."""
     wall = model.wall
-    if wall is not None and wall.plugin.viscous_velocity(wall.opts) == "mirrored" and start.particles.wall_normal is None:
+    if wall is None or wall.plugin.viscous_velocity(wall.opts) != "mirrored":
+        return
+    normal, scene = start.particles.wall_normal, model.case.scene.name
+    if normal is None:
         raise refuse(model.case, "physics.boundaries",
                      f"'{wall.name}' mirrors the fluid's velocity in the wall and needs every wall particle's unit "
-                     f"normal, which scene '{model.case.scene.name}' does not give")
+                     f"normal, which scene '{scene}' does not give")
+    length = np.linalg.norm(normal, axis=1)
+    if np.any(np.abs(length - 1.0) > 1e-9):
+        raise refuse(model.case, "physics.boundaries",
+                     f"'{wall.name}' mirrors the fluid's velocity in the wall and needs unit normals; scene '{scene}' "
+                     f"gives normals of length {length.min():.3g} to {length.max():.3g}")
 
 
 def shifting_integrator_resets(model: Model, start: Start) -> None:
