@@ -249,9 +249,7 @@ def _couette_flow(chosen: Chosen, kernel, eos, viscous, nu):
     rho = np.full(n, RHO0)
     scheme = Scheme(kernel=kernel, eos=eos, viscous=viscous, wall=chosen, period=(columns * dx, 0.0),
                     wall_parameters=_wall_parameters(chosen, dx, h, kernel))
-    normal = np.repeat([[0.0, 1.0], [0.0, -1.0]], [len(below), len(above)], axis=0)
-    rhs = RightHandSide(n, Physics(dim=2, h=h, rho0=RHO0, c0=C0, mu=RHO0 * nu), scheme, n_fluid=nf,
-                        wall_normal=normal)
+    rhs = RightHandSide(n, Physics(dim=2, h=h, rho0=RHO0, c0=C0, mu=RHO0 * nu), scheme, n_fluid=nf)
     rhs(0.0, x, v, rho, rho * dx * dx)
     return rhs, v[:nf, 0], fluid[:, 1], nu * shear / dx
 
