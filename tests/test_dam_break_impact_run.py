@@ -1,5 +1,5 @@
 """The dam-break impact against Buchner's (2002) measured wall pressure, at the case's H/dx = 40
-and at the reduced H/dx = 20, to T = t sqrt(g / H) = 8 (about 25 s and 110 s of CPU on one core).
+and at the reduced H/dx = 20, to T = t sqrt(g / H) = 8 (about 80 s and 26 s of CPU on one core).
 
 The sensor on the far wall at 160 mm (Buchner's P1) is reduced to three figures
 (``impact_figures``: the impact time where p / (rho g H) first reaches 0.1, the peak within

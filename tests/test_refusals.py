@@ -91,7 +91,8 @@ def refusing(tmp_path, on_path):
     """The plugins of tests/refusing_plugins.py, installed as a distribution."""
     on_path(distribution(tmp_path / "site", "sphflow-refusing", "0.1", {
         "sphflow.scenes": [f"{name} = refusing_plugins:{name.upper()}"
-                           for name in ("through_lid", "lid_without_normal", "tank_without_normals", "spacing_raises", "zero_spacing",
+                           for name in ("through_lid", "lid_without_normal", "tank_without_normals", "spacing_raises",
+                                        "zero_spacing",
                                        "count_raises")],
         "sphflow.kernels": ["planar_gaussian = refusing_plugins:PLANAR_KERNEL"],
         "sphflow.integrators": ["kdk_no_reset = refusing_plugins:NoReset"]}))

@@ -23,7 +23,7 @@ class Particles:
     set_names: tuple[str, ...] = ("fluid",)
     set_kinds: tuple[str, ...] = ("fluid",)
     n_fluid: int = 0
-    wall_normal: np.ndarray | None = None  # (N - n_fluid, dim) the wall rows' unit normals, if every wall set gives them
+    wall_normal: np.ndarray | None = None  # (N - n_fluid, dim) the wall rows' unit normals, if every set gives them
 
     @classmethod
     def from_arrays(cls, x, v, rho, m) -> "Particles":

@@ -106,9 +106,9 @@ class RightHandSide:
                 force.add(x, t, prm, self.g)
             self.gmax = float(np.sqrt((self.g[:nf] ** 2).sum(axis=1).max())) if nf else 0.0
         split = () if self.split is None else (self.split.all,)
-        self.loop.rhs(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm, self.diffusion,
-                      self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all, self.avisc_all,
-                      self.npairs, self.keep_pairs, self._stage_j, self._stage_fr, *split)
+        self.loop.rhs(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, ph.h, self.vprm,
+                      self.diffusion, self.grad, self.wprm, nf, nb.offsets, nb.nbr, self.drho_all, self.acc_all,
+                      self.avisc_all, self.npairs, self.keep_pairs, self._stage_j, self._stage_fr, *split)
         self._stage_pairs_current = self.keep_pairs  # else the positions may have moved
         if self.forces:
             self.acc += self.g[:nf]
@@ -131,8 +131,8 @@ class RightHandSide:
             self.loop.viscous_pairs(x, self.phys.h, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j,
                                     self._stage_fr)
             self._stage_pairs_current = True
-        self.loop.viscous_rhs(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.vprm,
-                              self.wprm, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j, self._stage_fr,
+        self.loop.viscous_rhs(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h,
+                              self.vprm, self.wprm, nf, nb.offsets, nb.nbr, self.npairs, self._stage_j, self._stage_fr,
                               self.avisc_all)
         self.evaluations += 1
         self.viscous_evaluations += 1
@@ -162,8 +162,8 @@ class RightHandSide:
         self.loop.fluid_state(rho, m, self.p, self.vol, self.eprm, nf)
         if self.scheme.wall is not None:
             self.update_list(x)
-            self.loop.wall_state(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h, self.wprm,
-                                 nf, nb.offsets, nb.nbr)
+            self.loop.wall_state(x, v, self.vv, self.wn, rho, m, self.vol, self.p, self.eprm, self.g, self.phys.h,
+                                 self.wprm, nf, nb.offsets, nb.nbr)
 
     def velocity_gradient(self, x, v, rho, m) -> np.ndarray:
         """Renormalised SPH velocity gradient of the fluid (n_fluid, dim, dim), du_a/dx_b."""

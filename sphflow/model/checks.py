@@ -447,7 +447,8 @@ CHECKS: list[Callable[[Model, Start], None]] = [
     one_handler_per_role, walls_have_a_handler, periods_match_the_scene,
     memory, enough_particles, frames_not_too_close, bounded_steps, kernel_within_the_body,
     handlers_accept_the_domain, walls_thick_enough, periods_hold_the_kernel, forces_fit_the_scene,
-    walls_slide_along_themselves, mirroring_walls_have_normals, shifting_integrator_resets, shifting_without_a_free_surface,
+    walls_slide_along_themselves, mirroring_walls_have_normals, shifting_integrator_resets,
+    shifting_without_a_free_surface,
     scene_gives_its_reference, scene_data_available, sampled_points_inside_the_domain, periodic_forces_are_resisted,
     super_stepping_reaches, step_integrals_on_the_trajectory,
 ]

@@ -151,7 +151,7 @@ class Tank:
         inside = (box[:, 0] > 0.0) & (box[:, 0] < WIDTH) & (box[:, 1] > 0.0)
         walls = box[~inside]
         normal = np.stack([(walls[:, 0] < 0.0) * 1.0 - (walls[:, 0] > WIDTH), (walls[:, 1] < 0.0) * 1.0], axis=1)
-        normal /= np.linalg.norm(normal, axis=1, keepdims=True)  # of the nearest face, into the fluid (corners: the diagonal)
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)  # the nearest face's, into the fluid; corners diagonal
         self.x = np.ascontiguousarray(np.vstack([fluid, walls]))
         self.nf, n = len(fluid), len(self.x)
         p = _hydrostatic(eos, H - self.x[:, 1])
