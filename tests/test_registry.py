@@ -14,6 +14,7 @@ import xarray as xr
 import broken_plugins
 from sphflow.model import registry
 from sphflow.plugin import Options
+from sphflow.testing.distribution import distribution
 from sphflow_std.integrators.rk4 import RK4
 from support import SPHFLOW
 
@@ -39,16 +40,6 @@ class HalfScene:
 
 SCENE = HalfScene()
 '''
-
-
-def distribution(root: Path, name: str, version: str, groups: dict[str, list[str]]) -> Path:
-    """Write an installed distribution: ``groups`` maps an entry-point group to its lines."""
-    info = root / f"{name.replace('-', '_')}-{version}.dist-info"
-    info.mkdir(parents=True)
-    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {name}\nVersion: {version}\n")
-    (info / "entry_points.txt").write_text("".join(f"[{g}]\n" + "".join(f"{line}\n" for line in lines)
-                                                   for g, lines in groups.items()))
-    return root
 
 
 @pytest.fixture

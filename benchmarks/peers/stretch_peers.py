@@ -41,6 +41,7 @@ import numpy as np
 import xarray as xr
 
 from pysph_env import ensure_pysph
+from sphflow.testing.distribution import distribution
 
 HERE = Path(__file__).resolve().parent
 CASE = HERE.parents[1] / "cases" / "stretch.yaml"
@@ -124,11 +125,9 @@ def continuum_ratio(sim) -> float:
 def sphflow_env(folder: Path) -> dict:
     """The environment of sphflow's runs: PySPH's Gaussian importable and registered as the kernel
     ``pysph_gaussian`` (a distribution of its own in ``folder``, as a third-party plugin is)."""
-    info = folder / "site" / "sphflow_peers-0.1.dist-info"
-    info.mkdir(parents=True, exist_ok=True)
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: sphflow-peers\nVersion: 0.1\n")
-    (info / "entry_points.txt").write_text("[sphflow.kernels]\npysph_gaussian = pysph_gaussian:KERNEL\n")
-    paths = [str(folder / "site"), str(HERE), os.environ.get("PYTHONPATH", "")]
+    site = distribution(folder / "site", "sphflow-peers", "0.1",
+                        {"sphflow.kernels": ["pysph_gaussian = pysph_gaussian:KERNEL"]})
+    paths = [str(site), str(HERE), os.environ.get("PYTHONPATH", "")]
     return dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in paths if p))
 
 
